@@ -1,0 +1,950 @@
+r"""Gradient-deficient 3-D ANCF cable elements: forces, tangents and helpers.
+
+The cable is cut into ``n`` equal elements of reference (unstretched) length
+``l = L / n``. Each node ``i`` carries its position ``r_i`` and the position gradient
+``r'_i = dr/dx`` (``x``: arc length along the unstretched cable), so the global coordinates
+
+    q = [r_0, r'_0, r_1, r'_1, ..., r_n, r'_n],   size 6 (n + 1),
+
+with node 0 at end A and node n at end B (Gerstmayr & Shabana 2006; Berzeri & Shabana
+2000). Element ``j`` uses ``e_j = q[6 j : 6 j + 12]`` and the cubic Hermite shape functions
+of ``xi = x / l`` in [0, 1]
+
+    r(xi) = S1 r_a + S2 r'_a + S3 r_b + S4 r'_b,
+    S1 = 1 - 3 xi^2 + 2 xi^3,  S2 = l (xi - 2 xi^2 + xi^3),
+    S3 = 3 xi^2 - 2 xi^3,      S4 = l (xi^3 - xi^2).
+
+Physics and approximations
+--------------------------
+Elastic energy (per element, integrated by Gauss-Legendre quadrature)
+
+    U = 1/2 int (EA eps^2 + EI kappa^2) dx,
+    eps = |r'| - 1                          (engineering / Biot axial strain),
+    kappa^2 = |r' x r''|^2 / |r'|^6         (exact curvature of the deformed line).
+
+``eps = |r'| - 1`` makes the axial force ``T = EA eps`` the true (Cauchy) tension, as in
+Hooke's law for the elastic catenary (Irvine 1981) and in lumped-mass codes; the axial
+tangent along the cable is then exactly ``EA`` at any pretension. The exact curvature
+(rather than the simplified ``|r''|``) keeps large-deflection bending exact for an
+extensible line (Gerstmayr & Shabana 2006 show the simplified form errs by O(eps)).
+
+Quadrature: ``axial_gauss_points`` (default 3) for the axial term and for the distributed
+loads and ``bending_gauss_points`` (default 3) for the curvature term. Gerstmayr & Shabana
+(2006) and Gerstmayr & Irschik (2008) note that an over-integrated axial term of a curved
+gradient-deficient element carries spurious axial strain (membrane/axial locking) that
+stiffens bending when EA l^2 / EI is large (here 6e5 for 2.5 m elements); a reduced order
+for the axial term relaxes it. The defaults were chosen by the convergence study in the
+test suite (cantilever and catenary); see the report. The mass matrix is integrated
+exactly (4 points, degree 6).
+
+Internal (Kelvin-Voigt) damping: axial force ``N = EA eps + c_a eps_dot`` with
+``eps_dot = t . r'_dot`` and ``c_a = 2 zeta_a EA / omega_a``, ``omega_a = (pi / l)
+sqrt(EA / mu)`` (the axial half-wave of one element), so the mode at ``omega_a`` has damping
+ratio ``zeta_a = CableParams.axial_damping_ratio`` and lower modes proportionally less
+(stiffness-proportional damping). Bending: a linear damping of the rate of ``r''``,
+``-c_b int S''^T S'' v dx`` with ``c_b = 2 zeta_b EI / omega_b``, ``omega_b = (pi / l)^2
+sqrt(EI / mu)``; ``r''`` equals the curvature vector for an inextensible line. Both ratios
+default to 0 (no internal damping).
+
+Distributed loads per unit reference length:
+
+- weight less buoyancy ``w e_z`` (NED: +z is down), ``w = (rho_c - rho_w) g A``;
+- drag on the velocity relative to the water ``v_r = r_dot - u_c`` (uniform current
+  ``u_c``), split along the unit tangent ``t = r' / |r'|`` into ``v_t = (v_r . t) t`` and
+  ``v_n = v_r - v_t``, per unit deformed length:
+  ``f_d = -(0.5 rho d Cn |v_n| v_n + 0.5 rho pi d Ct |v_t| v_t)``, multiplied by ``|r'|``
+  to refer it to the reference length (the drag acts on the stretched, wetted length);
+- normal added mass ``m_a (I - t t^T)`` per unit reference length,
+  ``m_a = Ca rho_w pi d^2 / 4``, acting on the cable acceleration (the current is
+  steady, so there is no Froude-Krylov term). It makes the mass matrix depend on the
+  configuration:
+
+      M(q) = M_s + m_a int S^T (I - t t^T) S dx,
+
+  evaluated at the current tangent (``added_mass="normal"``, default and exact for the
+  Morison normal added mass), or replaced by a constant matrix: ``"isotropic"`` applies
+  ``m_a`` in all directions (overestimates the axial inertia by ``m_a / mu`` = 79 % in sea
+  water, which lowers the axial frequencies by 25 % but allows a constant factor), and
+  ``"none"`` drops it. The term ``dM/dq`` times the acceleration is neglected in the
+  tangents (a gyroscopic-order term).
+
+Buoyancy and added mass use the unstretched cross-section (no Poisson contraction);
+mass and weight are per reference length (mass is conserved when the cable stretches).
+
+Symbols
+-------
+====================  ==================================================================
+``q``, ``v``           global coordinates and their rates, shape (6 (n + 1),)
+``r``, ``r'``, ``r''``  position, first and second derivative in ``x`` (m, -, 1/m)
+``t``                  unit tangent ``r' / |r'|``
+``P``                  normal projector ``I - t t^T``
+``S``, ``S'``, ``S''``  shape functions and their ``x``-derivatives at a Gauss point
+``EA``, ``EI``         axial (N) and bending (N m^2) stiffness
+``mu``                 structural mass per unit length (kg/m)
+``m_a``                normal added mass per unit length (kg/m)
+``w``                  wet weight per unit length (N/m)
+``l``                  element reference length (m)
+====================  ==================================================================
+
+Banded storage
+--------------
+The mass matrix and the tangents couple coordinates at most two nodes apart in
+coordinate index, so their half bandwidth is 11 (``LOWER_BANDWIDTH``). Symmetric
+matrices are returned in LAPACK lower form ``ab[i - j, j] = A[i, j]`` (shape
+``(12, N)``, for :func:`scipy.linalg.cholesky_banded` with ``lower=True``); general
+matrices in the form of :func:`scipy.linalg.solve_banded` with ``(l, u) = (11, 11)``:
+``ab[11 + i - j, j] = A[i, j]`` (shape ``(23, N)``).
+
+References
+----------
+J. Gerstmayr, A. A. Shabana (2006), Analysis of thin beams and cables using the absolute
+nodal co-ordinate formulation, Nonlinear Dynamics 45, 109-130.
+M. Berzeri, A. A. Shabana (2000), Development of simple models for the elastic forces in
+the absolute nodal co-ordinate formulation, J. Sound and Vibration 235(4), 539-565.
+J. Gerstmayr, H. Irschik (2008), On the correct representation of bending and axial
+deformation in the absolute nodal coordinate formulation with an elastic line approach,
+J. Sound and Vibration 318, 461-487.
+H. M. Irvine (1981), Cable Structures, MIT Press.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg
+from numpy.lib.stride_tricks import as_strided
+
+from tow_drake._validation import require_finite, require_vector
+from tow_drake.params import CableParams, WaterParams
+
+LOWER_BANDWIDTH = 11  # half bandwidth of the banded matrices (coordinates)
+COORDINATES_PER_NODE = 6  # r (3) and r' (3)
+END_KINDS = ("pinned", "clamped", "free")  # accepted end conditions
+ADDED_MASS_MODELS = ("normal", "isotropic", "none")  # see the module docstring
+_MASS_GAUSS_POINTS = 4  # exact for the degree-6 mass integrand
+
+
+def _hermite(xi: np.ndarray, l: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Cubic Hermite shape functions and their x-derivatives at ``xi`` in [0, 1].
+
+    Returns three arrays of shape (len(xi), 4): S, dS/dx, d2S/dx2 (x = xi l).
+    """
+    xi = np.asarray(xi, dtype=float)
+    s = np.stack(
+        [
+            1 - 3 * xi**2 + 2 * xi**3,
+            l * (xi - 2 * xi**2 + xi**3),
+            3 * xi**2 - 2 * xi**3,
+            l * (xi**3 - xi**2),
+        ],
+        axis=-1,
+    )
+    ds = np.stack(
+        [
+            (-6 * xi + 6 * xi**2) / l,
+            1 - 4 * xi + 3 * xi**2,
+            (6 * xi - 6 * xi**2) / l,
+            3 * xi**2 - 2 * xi,
+        ],
+        axis=-1,
+    )
+    dds = np.stack(
+        [
+            (-6 + 12 * xi) / l**2,
+            (-4 + 6 * xi) / l,
+            (6 - 12 * xi) / l**2,
+            (6 * xi - 2) / l,
+        ],
+        axis=-1,
+    )
+    return s, ds, dds
+
+
+def _gauss(num_points: int) -> tuple[np.ndarray, np.ndarray]:
+    """Gauss-Legendre points on [0, 1] and weights summing to 1."""
+    x, w = np.polynomial.legendre.leggauss(num_points)
+    return 0.5 * (x + 1.0), 0.5 * w
+
+
+def _require_count(name: str, value: object, low: int = 1) -> int:
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+        raise ValueError(f"{name} must be an integer >= {low} [-], got {value!r}")
+    if int(value) < low:
+        raise ValueError(f"{name} must be an integer >= {low} [-], got {value!r}")
+    return int(value)
+
+
+def fixed_coordinate_mask(
+    num_elements: int, end_a: str = "pinned", end_b: str = "free"
+) -> np.ndarray:
+    """Boolean mask of the coordinates that end conditions fix.
+
+    Parameters
+    ----------
+    num_elements : int
+        Number of elements n (>= 1).
+    end_a, end_b : {"pinned", "clamped", "free"}
+        ``"pinned"`` fixes the node's position (3 coordinates), the gradient stays free
+        (a ball joint); ``"clamped"`` also fixes the gradient r' (3 more; this fixes the
+        axial strain at that node too); ``"free"`` fixes nothing.
+
+    Returns
+    -------
+    ndarray of bool, shape (6 (n + 1),)
+        True where the coordinate is prescribed.
+    """
+    n = _require_count("num_elements", num_elements)
+    mask = np.zeros(COORDINATES_PER_NODE * (n + 1), dtype=bool)
+    for name, kind, node in (("end_a", end_a, 0), ("end_b", end_b, n)):
+        if kind not in END_KINDS:
+            raise ValueError(f"{name} must be one of {END_KINDS}, got {kind!r}")
+        base = COORDINATES_PER_NODE * node
+        if kind in ("pinned", "clamped"):
+            mask[base : base + 3] = True
+        if kind == "clamped":
+            mask[base + 3 : base + 6] = True
+    return mask
+
+
+@dataclass(frozen=True)
+class CableEnd:
+    """How one end of the cable is held, for statics and tests.
+
+    Attributes
+    ----------
+    kind : {"pinned", "clamped", "free"}
+        See :func:`fixed_coordinate_mask`.
+    position : array_like, shape (3,), optional
+        World NED position of a pinned or clamped end (m). Required for those kinds.
+    tangent : array_like, shape (3,), optional
+        Gradient r' imposed at a clamped end (-); normalised to a unit vector. Required
+        for ``"clamped"``.
+    force : array_like, shape (3,), optional
+        Constant point force on the end, world NED (N), e.g. an end body's wet weight.
+    drag_area : float
+        Drag area Cd A of an end body (m^2): a force ``0.5 rho Cd A |u| u`` along the
+        current ``u`` on a still body. Default 0.
+    """
+
+    kind: str = "free"
+    position: Sequence[float] | None = None
+    tangent: Sequence[float] | None = None
+    force: Sequence[float] | None = None
+    drag_area: float = 0.0
+
+    def __post_init__(self) -> None:
+        if self.kind not in END_KINDS:
+            raise ValueError(f"CableEnd.kind must be one of {END_KINDS}, got {self.kind!r}")
+        if self.kind in ("pinned", "clamped"):
+            if self.position is None:
+                raise ValueError(f"CableEnd.position [m] is required for a {self.kind} end")
+            object.__setattr__(
+                self, "position", require_vector("CableEnd.position", self.position, 3, "m")
+            )
+        if self.kind == "clamped":
+            if self.tangent is None:
+                raise ValueError("CableEnd.tangent [-] is required for a clamped end")
+            tangent = require_vector("CableEnd.tangent", self.tangent, 3, "-")
+            norm = float(np.linalg.norm(tangent))
+            if norm == 0.0:
+                raise ValueError("CableEnd.tangent [-] must be non-zero, got [0, 0, 0]")
+            object.__setattr__(self, "tangent", tangent / norm)
+        if self.force is not None:
+            object.__setattr__(self, "force", require_vector("CableEnd.force", self.force, 3, "N"))
+        drag_area = require_finite("CableEnd.drag_area", self.drag_area, "m^2")
+        if drag_area < 0.0:
+            raise ValueError(f"CableEnd.drag_area must be in [0, inf) m^2, got {drag_area!r}")
+        object.__setattr__(self, "drag_area", drag_area)
+
+
+def banded_to_dense(
+    ab: np.ndarray, lower: int = LOWER_BANDWIDTH, upper: int | None = None
+) -> np.ndarray:
+    """Expand a banded matrix to a dense one.
+
+    Parameters
+    ----------
+    ab : ndarray, shape (lower + 1, N) or (lower + upper + 1, N)
+        With ``upper`` None: symmetric lower form ``ab[i - j, j] = A[i, j]``. Otherwise the
+        general form ``ab[upper + i - j, j] = A[i, j]``.
+    lower, upper : int
+        Bandwidths.
+
+    Returns
+    -------
+    ndarray, shape (N, N)
+    """
+    size = ab.shape[1]
+    dense = np.zeros((size, size))
+    if upper is None:
+        for k in range(lower + 1):
+            idx = np.arange(size - k)
+            dense[idx + k, idx] = ab[k, : size - k]
+            dense[idx, idx + k] = ab[k, : size - k]
+        return dense
+    for row in range(lower + upper + 1):
+        k = row - upper  # i - j
+        j = np.arange(max(0, -k), min(size, size - k))
+        dense[j + k, j] = ab[row, j]
+    return dense
+
+
+class AncfCableModel:
+    """The ANCF cable: constant matrices, generalized forces and their tangents.
+
+    Parameters
+    ----------
+    params : CableParams
+        The cable.
+    num_elements : int
+        Number of elements n (>= 1).
+    water : WaterParams, optional
+        Density, gravity and default current (default sea water, still).
+        ``WaterParams.air()`` removes buoyancy, drag and added mass.
+    axial_gauss_points : int
+        Gauss points per element for the axial strain energy and the distributed loads.
+    bending_gauss_points : int
+        Gauss points per element for the curvature energy.
+    added_mass : {"normal", "isotropic", "none"}
+        How the normal added mass enters the mass matrix (module docstring).
+
+    Attributes
+    ----------
+    num_elements, num_nodes, num_coordinates : int
+        n, n + 1 and 6 (n + 1).
+    element_length : float
+        l = L / n (m).
+    axial_stiffness, bending_stiffness : float
+        EA (N), EI (N m^2).
+    mass_per_length, added_mass_per_length, wet_weight_per_length : float
+        mu (kg/m), m_a (kg/m), w (N/m).
+    axial_damping, bending_damping : float
+        c_a (N s) and c_b (N m^2 s) of the Kelvin-Voigt damping.
+    structural_mass_banded : ndarray, shape (12, N)
+        Constant structural mass matrix, lower banded form.
+    gravity_force : ndarray, shape (N,)
+        Generalized force of weight less buoyancy (N).
+
+    Notes
+    -----
+    All force evaluations are vectorised over elements and Gauss points and reuse
+    preallocated work arrays; they are not thread-safe on one instance. Returned arrays
+    are fresh unless an ``out`` is passed.
+    """
+
+    def __init__(
+        self,
+        params: CableParams,
+        num_elements: int,
+        water: WaterParams | None = None,
+        *,
+        axial_gauss_points: int = 3,
+        bending_gauss_points: int = 3,
+        added_mass: str = "normal",
+    ) -> None:
+        if not isinstance(params, CableParams):
+            raise ValueError(f"params must be a CableParams, got {type(params).__name__}")
+        n = _require_count("num_elements", num_elements)
+        self.params = params
+        self.water = WaterParams() if water is None else water
+        if added_mass not in ADDED_MASS_MODELS:
+            raise ValueError(f"added_mass must be one of {ADDED_MASS_MODELS}, got {added_mass!r}")
+        self.added_mass_model = added_mass
+        n_axial = _require_count("axial_gauss_points", axial_gauss_points)
+        n_bending = _require_count("bending_gauss_points", bending_gauss_points)
+
+        self.num_elements = n
+        self.num_nodes = n + 1
+        self.num_coordinates = COORDINATES_PER_NODE * (n + 1)
+        self.length = params.length
+        self.element_length = l = params.length / n
+        self.axial_stiffness = params.axial_stiffness
+        self.bending_stiffness = params.bending_stiffness_value
+        self.mass_per_length = params.mass_per_length
+        self.added_mass_per_length = params.added_mass_per_length(self.water)
+        self.wet_weight_per_length = params.wet_weight_per_length(self.water)
+        rho = self.water.density
+        d = params.diameter
+        self._normal_drag = 0.5 * rho * d * params.normal_drag_coefficient  # (kg/m^2)
+        self._tangential_drag = 0.5 * rho * math.pi * d * params.tangential_drag_coefficient
+        self.current = np.array(self.water.current, dtype=float)
+
+        mu = self.mass_per_length
+        omega_axial = math.pi / l * math.sqrt(self.axial_stiffness / mu)
+        self.axial_damping = 2.0 * params.axial_damping_ratio * self.axial_stiffness / omega_axial
+        if self.bending_stiffness > 0.0:
+            omega_bending = (math.pi / l) ** 2 * math.sqrt(self.bending_stiffness / mu)
+            self.bending_damping = (
+                2.0 * params.bending_damping_ratio * self.bending_stiffness / omega_bending
+            )
+        else:
+            self.bending_damping = 0.0
+
+        # Quadrature: axial/load set "a", bending set "b"; weights include l.
+        xi_a, w_a = _gauss(n_axial)
+        xi_b, w_b = _gauss(n_bending)
+        s_a, ds_a, _ = _hermite(xi_a, l)
+        _, ds_b, dds_b = _hermite(xi_b, l)
+        self._num_axial_points = ga = n_axial
+        self._num_bending_points = gb = n_bending
+        self._weights_a = w_a * l  # (ga,)
+        self._weights_b = w_b * l  # (gb,)
+        self._s_a, self._ds_a = s_a, ds_a
+        self._ds_b, self._dds_b = ds_b, dds_b
+        # Interpolation of q: rows [r' at a, r' at b, r'' at b]; of v: rows [r at a, r' at a].
+        self._interp_q = np.vstack([ds_a, ds_b, dds_b])  # (ga + 2 gb, 4)
+        self._interp_v = np.vstack([s_a, ds_a])  # (2 ga, 4)
+        # Projection of point forces to element forces: columns match the stacked
+        # densities [axial (ga), bending wrt r' (gb), wrt r'' (gb), load (ga)].
+        self._project = np.vstack(
+            [
+                ds_a * self._weights_a[:, None],
+                ds_b * self._weights_b[:, None],
+                dds_b * self._weights_b[:, None],
+                s_a * self._weights_a[:, None],
+            ]
+        ).T.copy()  # (4, 2 ga + 2 gb)
+
+        # Work arrays.
+        self._q_buffer = np.zeros(self.num_coordinates)
+        self._v_buffer = np.zeros(self.num_coordinates)
+        self._q_elements = self._element_view(self._q_buffer)  # (n, 4, 3) view
+        self._v_elements = self._element_view(self._v_buffer)
+        self._q_points = np.zeros((n, ga + 2 * gb, 3))
+        self._v_points = np.zeros((n, 2 * ga, 3))
+        self._densities = np.zeros((n, 2 * ga + 2 * gb, 3))
+        self._element_forces = np.zeros((n, 4, 3))
+
+        # Index maps for banded assembly of element matrices (local (m, p) -> band row).
+        m_idx, p_idx = np.meshgrid(np.arange(12), np.arange(12), indexing="ij")
+        self._band_rows = (LOWER_BANDWIDTH + m_idx - p_idx).ravel()
+        self._band_cols = p_idx.ravel()
+
+        # Constant matrices.
+        xi_m, w_m = _gauss(_MASS_GAUSS_POINTS)
+        s_m, _, _ = _hermite(xi_m, l)
+        mass_scalar = mu * np.einsum("g,gk,gl->kl", w_m * l, s_m, s_m)  # (4, 4)
+        eye = np.eye(3)
+        mass_element = np.kron(mass_scalar, eye)  # (12, 12) in (k, c) order
+        self.structural_mass_banded = self._assemble_symmetric(
+            np.broadcast_to(mass_element, (n, 12, 12))
+        )
+        self._mass_scalar_dense = self._assemble_scalar(mass_scalar)  # (2 (n + 1),) ** 2
+        bending_scalar = self.bending_damping * np.einsum(
+            "g,gk,gl->kl", self._weights_b, dds_b, dds_b
+        )
+        self._bending_damping_element = np.kron(bending_scalar, eye)
+        self._bending_damping_scalar = self._assemble_scalar(bending_scalar)
+        # Exact for the cubic shape functions.
+        gravity_element = self.wet_weight_per_length * np.einsum("g,gk->k", w_m * l, s_m)
+        gravity = np.zeros((n, 4, 3))
+        gravity[:, :, 2] = gravity_element
+        self.gravity_force = self._scatter(gravity)
+        if added_mass == "isotropic" or (
+            added_mass == "normal" and self.added_mass_per_length == 0
+        ):
+            iso = self.added_mass_per_length if added_mass == "isotropic" else 0.0
+            self._constant_mass_scalar = self._mass_scalar_dense * ((mu + iso) / mu)
+        elif added_mass == "none":
+            self._constant_mass_scalar = self._mass_scalar_dense.copy()
+        else:
+            self._constant_mass_scalar = None
+        if self._constant_mass_scalar is not None:
+            self._constant_mass_scalar_inverse = np.linalg.inv(self._constant_mass_scalar)
+        self.structural_mass_cholesky = scipy.linalg.cholesky_banded(
+            self.structural_mass_banded, lower=True
+        )
+        # Stacked shape products for the stiffness: (term, gauss) -> (4, 4) weights.
+        self._shape_pairs_elastic = np.concatenate(
+            [
+                np.einsum("g,gk,gl->gkl", self._weights_a, ds_a, ds_a),  # axial
+                np.einsum("g,gk,gl->gkl", self._weights_b, ds_b, ds_b),  # aa
+                np.einsum("g,gk,gl->gkl", self._weights_b, ds_b, dds_b),  # ab
+                np.einsum("g,gk,gl->gkl", self._weights_b, dds_b, ds_b),  # ba
+                np.einsum("g,gk,gl->gkl", self._weights_b, dds_b, dds_b),  # bb
+            ]
+        ).reshape(-1, 16)
+        self._shape_pairs_load_q = np.einsum("g,gk,gl->gkl", self._weights_a, s_a, ds_a).reshape(
+            -1, 16
+        )  # rows S, columns S'
+        self._shape_pairs_load_v = np.einsum("g,gk,gl->gkl", self._weights_a, s_a, s_a).reshape(
+            -1, 16
+        )
+        self._shape_pairs_axial = np.einsum("g,gk,gl->gkl", self._weights_a, ds_a, ds_a).reshape(
+            -1, 16
+        )
+
+    # ------------------------------------------------------------------ layout helpers
+    def _element_view(self, buffer: np.ndarray) -> np.ndarray:
+        """A (n, 4, 3) view of a coordinate vector: the 12 coordinates of each element."""
+        step = buffer.strides[0]
+        return as_strided(
+            buffer,
+            shape=(self.num_elements, 4, 3),
+            strides=(6 * step, 3 * step, step),
+            writeable=False,
+        )
+
+    def _scatter(self, element_vectors: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+        """Sum element vectors (n, 4, 3) into a global vector (N,)."""
+        if out is None:
+            out = np.empty(self.num_coordinates)
+        nodes = out.reshape(self.num_nodes, 2, 3)
+        nodes[:-1] = element_vectors[:, :2]
+        nodes[-1] = 0.0
+        nodes[1:] += element_vectors[:, 2:]
+        return out
+
+    def _assemble_scalar(self, element_scalar: np.ndarray) -> np.ndarray:
+        """Assemble a (4, 4) per-element matrix over the scalar (2 (n + 1)) layout."""
+        size = 2 * self.num_nodes
+        dense = np.zeros((size, size))
+        for e in range(self.num_elements):
+            dense[2 * e : 2 * e + 4, 2 * e : 2 * e + 4] += element_scalar
+        return dense
+
+    def _assemble_general(self, element_matrices: np.ndarray) -> np.ndarray:
+        """Assemble (n, 12, 12) element matrices into general banded form (23, N)."""
+        n = self.num_elements
+        band = np.zeros((n, 2 * LOWER_BANDWIDTH + 1, 12))
+        band[:, self._band_rows, self._band_cols] = element_matrices.reshape(n, 144)
+        ab = np.zeros((2 * LOWER_BANDWIDTH + 1, self.num_coordinates))
+        nodes = ab.reshape(2 * LOWER_BANDWIDTH + 1, self.num_nodes, 6)
+        nodes[:, :-1] += band[:, :, :6].transpose(1, 0, 2)
+        nodes[:, 1:] += band[:, :, 6:].transpose(1, 0, 2)
+        return ab
+
+    def _assemble_symmetric(self, element_matrices: np.ndarray) -> np.ndarray:
+        """Assemble symmetric element matrices into lower banded form (12, N)."""
+        return self._assemble_general(element_matrices)[LOWER_BANDWIDTH:].copy()
+
+    @staticmethod
+    def _blocks_to_elements(shape_pairs: np.ndarray, blocks: np.ndarray) -> np.ndarray:
+        """Element matrices from per-point 3x3 blocks.
+
+        ``shape_pairs`` (G, 16) holds w_g S_row[g, k] S_col[g, l]; ``blocks`` (n, G, 3, 3).
+        Returns (n, 12, 12) with K[e, 3 k + i, 3 l + j] = sum_g pairs[g, k l] H[e, g, i, j].
+        """
+        n = blocks.shape[0]
+        kl_ij = np.matmul(shape_pairs.T, blocks.reshape(n, -1, 9))  # (n, 16, 9)
+        return kl_ij.reshape(n, 4, 4, 3, 3).transpose(0, 1, 3, 2, 4).reshape(n, 12, 12)
+
+    # ------------------------------------------------------------------ forces
+    def _load_inputs(self, q: np.ndarray, v: np.ndarray | None) -> None:
+        np.copyto(self._q_buffer, q)
+        np.matmul(self._interp_q, self._q_elements, out=self._q_points)
+        if v is not None:
+            np.copyto(self._v_buffer, v)
+            np.matmul(self._interp_v, self._v_elements, out=self._v_points)
+
+    def generalized_force(
+        self,
+        q: np.ndarray,
+        v: np.ndarray,
+        current: np.ndarray | None = None,
+        out: np.ndarray | None = None,
+    ) -> np.ndarray:
+        """Total generalized force f(q, v) on the cable, without inertia (N).
+
+        Elastic, internal damping, weight less buoyancy and drag, so that the equations
+        of motion of the free coordinates read ``M(q) q'' = f(q, v) + f_ext``.
+
+        Parameters
+        ----------
+        q, v : ndarray, shape (N,)
+            Coordinates (m, -) and their rates (m/s, 1/s).
+        current : array_like, shape (3,), optional
+            Uniform current, world NED (m/s). Default ``water.current``.
+        out : ndarray, shape (N,), optional
+            Where to write the result.
+
+        Returns
+        -------
+        ndarray, shape (N,)
+        """
+        self._load_inputs(q, v)
+        self._fill_densities(current, with_velocity=True)
+        np.matmul(self._project, self._densities, out=self._element_forces)
+        out = self._scatter(self._element_forces, out)
+        out += self.gravity_force
+        if self.bending_damping:
+            out -= self._bending_damping_times(v)
+        return out
+
+    def elastic_force(self, q: np.ndarray) -> np.ndarray:
+        """Generalized elastic force -dU/dq (N), shape (N,)."""
+        self._load_inputs(q, None)
+        self._fill_densities(None, with_velocity=False, elastic_only=True)
+        np.matmul(self._project, self._densities, out=self._element_forces)
+        return self._scatter(self._element_forces)
+
+    def static_force(self, q: np.ndarray, current: np.ndarray | None = None) -> np.ndarray:
+        """Generalized force on a still cable (v = 0) in the current (N), shape (N,)."""
+        return self.generalized_force(q, np.zeros(self.num_coordinates), current)
+
+    def _bending_damping_times(self, v: np.ndarray) -> np.ndarray:
+        return (self._bending_damping_scalar @ np.reshape(v, (-1, 3))).ravel()
+
+    def _fill_densities(
+        self, current: np.ndarray | None, *, with_velocity: bool, elastic_only: bool = False
+    ) -> None:
+        """Write the stacked force densities (negated virtual-work integrands)."""
+        ga, gb = self._num_axial_points, self._num_bending_points
+        points = self._q_points
+        dens = self._densities
+        # Axial: density on r' is -N t, N = EA eps + c_a eps_dot.
+        a = points[:, :ga]
+        a_norm = np.sqrt(np.einsum("egc,egc->eg", a, a))
+        t = a / a_norm[..., None]
+        axial_force = self.axial_stiffness * (a_norm - 1.0)
+        if with_velocity and self.axial_damping:
+            a_dot = self._v_points[:, ga:]
+            axial_force = axial_force + self.axial_damping * np.einsum("egc,egc->eg", t, a_dot)
+        np.multiply(t, -axial_force[..., None], out=dens[:, :ga])
+        # Bending: W = EI / 2 f, f = (A B - C^2) / A^3 with A = a.a, B = b.b, C = a.b.
+        if self.bending_stiffness:
+            ab_ = points[:, ga : ga + gb]
+            bb_ = points[:, ga + gb :]
+            A = np.einsum("egc,egc->eg", ab_, ab_)
+            B = np.einsum("egc,egc->eg", bb_, bb_)
+            C = np.einsum("egc,egc->eg", ab_, bb_)
+            A3 = A**3
+            g = A * B - C * C
+            half_ei = 0.5 * self.bending_stiffness
+            coef_a_a = half_ei * (2.0 * B / A3 - 6.0 * g / (A3 * A))
+            coef_a_b = half_ei * (-2.0 * C / A3)
+            coef_b_b = half_ei * (2.0 * A / A3)
+            # density = -(dW/da), -(dW/db)
+            dens[:, ga : ga + gb] = -(coef_a_a[..., None] * ab_ + coef_a_b[..., None] * bb_)
+            dens[:, ga + gb : ga + 2 * gb] = -(
+                coef_a_b[..., None] * ab_ + coef_b_b[..., None] * bb_
+            )
+        else:
+            dens[:, ga : ga + 2 * gb] = 0.0
+        # Drag: density on r is |r'| f_d.
+        load = dens[:, ga + 2 * gb :]
+        if elastic_only or self.water.density == 0.0:
+            load[...] = 0.0
+            return
+        u = self.current if current is None else np.asarray(current, dtype=float)
+        if with_velocity:
+            v_rel = self._v_points[:, :ga] - u
+        else:
+            v_rel = np.broadcast_to(-u, t.shape)
+        s = np.einsum("egc,egc->eg", v_rel, t)
+        v_n = v_rel - s[..., None] * t
+        v_n_norm = np.sqrt(np.einsum("egc,egc->eg", v_n, v_n))
+        np.multiply(v_n, (-self._normal_drag * a_norm * v_n_norm)[..., None], out=load)
+        load -= (self._tangential_drag * a_norm * np.abs(s) * s)[..., None] * t
+
+    # ------------------------------------------------------------------ tangents
+    def stiffness_banded(
+        self, q: np.ndarray, v: np.ndarray | None = None, current: np.ndarray | None = None
+    ) -> np.ndarray:
+        """Tangent stiffness K = -df/dq in general banded form (23, N) (N/m).
+
+        Includes the elastic, internal-damping and drag terms (the drag depends on q
+        through the tangent direction and the stretch). ``v`` defaults to rest.
+        """
+        v = np.zeros(self.num_coordinates) if v is None else np.asarray(v, dtype=float)
+        self._load_inputs(q, v)
+        ga, gb = self._num_axial_points, self._num_bending_points
+        points = self._q_points
+        eye = np.eye(3)
+        # Axial block: d(N t)/da = EA t t^T + (N / |a|) P + (c / |a|) t (P a_dot)^T.
+        a = points[:, :ga]
+        a_norm = np.sqrt(np.einsum("egc,egc->eg", a, a))
+        t = a / a_norm[..., None]
+        proj = eye - t[..., :, None] * t[..., None, :]
+        axial_force = self.axial_stiffness * (a_norm - 1.0)
+        a_dot = self._v_points[:, ga:]
+        eps_dot = np.einsum("egc,egc->eg", t, a_dot)
+        if self.axial_damping:
+            axial_force = axial_force + self.axial_damping * eps_dot
+        h_axial = (
+            self.axial_stiffness * t[..., :, None] * t[..., None, :]
+            + (axial_force / a_norm)[..., None, None] * proj
+        )
+        if self.axial_damping:
+            p_a_dot = a_dot - eps_dot[..., None] * t
+            h_axial += (self.axial_damping / a_norm)[..., None, None] * (
+                t[..., :, None] * p_a_dot[..., None, :]
+            )
+        blocks = [h_axial]
+        if self.bending_stiffness:
+            ab_ = points[:, ga : ga + gb]
+            bb_ = points[:, ga + gb :]
+            A = np.einsum("egc,egc->eg", ab_, ab_)[..., None, None]
+            B = np.einsum("egc,egc->eg", bb_, bb_)[..., None, None]
+            C = np.einsum("egc,egc->eg", ab_, bb_)[..., None, None]
+            g = A * B - C * C
+            av, bv = ab_[..., :, None], bb_[..., :, None]  # column vectors
+            aT, bT = ab_[..., None, :], bb_[..., None, :]
+            grad_g_a = 2.0 * B * av - 2.0 * C * bv
+            grad_g_b = 2.0 * A * bv - 2.0 * C * av
+            A3, A4, A5 = A**3, A**4, A**5
+            h_aa = (
+                (2.0 * B * eye - 2.0 * bv * bT) / A3
+                - 6.0 * (grad_g_a * aT + av * np.swapaxes(grad_g_a, -1, -2)) / A4
+                - 6.0 * g * eye / A4
+                + 48.0 * g * av * aT / A5
+            )
+            h_ab = (4.0 * av * bT - 2.0 * bv * aT - 2.0 * C * eye) / A3 - 6.0 * av * np.swapaxes(
+                grad_g_b, -1, -2
+            ) / A4
+            h_bb = (2.0 * A * eye - 2.0 * av * aT) / A3
+            half_ei = 0.5 * self.bending_stiffness
+            blocks += [
+                half_ei * h_aa,
+                half_ei * h_ab,
+                half_ei * np.swapaxes(h_ab, -1, -2),
+                half_ei * h_bb,
+            ]
+            stiffness = self._blocks_to_elements(
+                self._shape_pairs_elastic, np.concatenate(blocks, axis=1)
+            )
+        else:
+            stiffness = self._blocks_to_elements(self._shape_pairs_axial, h_axial)
+        if self.water.density != 0.0:
+            _, dfd_da = self._drag_jacobians(a_norm, t, proj, current)
+            stiffness -= self._blocks_to_elements(self._shape_pairs_load_q, dfd_da)
+        return self._assemble_general(stiffness)
+
+    def _drag_jacobians(
+        self, a_norm: np.ndarray, t: np.ndarray, proj: np.ndarray, current: np.ndarray | None
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """d(density)/dv and d(density)/da of the drag density |a| f_d at load points."""
+        ga = self._num_axial_points
+        eye = np.eye(3)
+        u = self.current if current is None else np.asarray(current, dtype=float)
+        v_rel = self._v_points[:, :ga] - u
+        s = np.einsum("egc,egc->eg", v_rel, t)
+        v_n = v_rel - s[..., None] * t
+        v_n_norm = np.sqrt(np.einsum("egc,egc->eg", v_n, v_n))
+        safe = np.where(v_n_norm > 0.0, v_n_norm, 1.0)
+        n_hat = np.where((v_n_norm > 0.0)[..., None], v_n / safe[..., None], 0.0)
+        cn, ct = self._normal_drag, self._tangential_drag
+        tt = t[..., :, None] * t[..., None, :]
+        nn = n_hat[..., :, None] * n_hat[..., None, :]
+        vn_n = v_n_norm[..., None, None]
+        abs_s = np.abs(s)[..., None, None]
+        s_ = s[..., None, None]
+        # g = cn |v_n| v_n + ct |s| s t; density = -|a| g.
+        dg_dv = cn * (vn_n * nn + vn_n * proj) + ct * 2.0 * abs_s * tt
+        vT = v_rel[..., None, :]
+        dg_dt = cn * (
+            -s_ * v_n[..., :, None] * n_hat[..., None, :] - vn_n * (t[..., :, None] * vT + s_ * eye)
+        ) + ct * (2.0 * abs_s * t[..., :, None] * vT + abs_s * s_ * eye)
+        g = cn * vn_n[..., 0] * v_n + ct * (abs_s[..., 0] * s_[..., 0]) * t
+        d_da = -(g[..., :, None] * t[..., None, :]) - dg_dt @ proj
+        d_dv = -a_norm[..., None, None] * dg_dv
+        return d_dv, d_da
+
+    def damping_banded(
+        self, q: np.ndarray, v: np.ndarray, current: np.ndarray | None = None
+    ) -> np.ndarray:
+        """Tangent damping D = -df/dv in general banded form (23, N) (N s/m).
+
+        Drag and internal damping.
+        """
+        self._load_inputs(q, v)
+        ga = self._num_axial_points
+        a = self._q_points[:, :ga]
+        a_norm = np.sqrt(np.einsum("egc,egc->eg", a, a))
+        t = a / a_norm[..., None]
+        n = self.num_elements
+        damping = np.broadcast_to(self._bending_damping_element, (n, 12, 12)).copy()
+        if self.axial_damping:
+            tt = t[..., :, None] * t[..., None, :]
+            damping += self._blocks_to_elements(self._shape_pairs_axial, self.axial_damping * tt)
+        if self.water.density != 0.0:
+            proj = np.eye(3) - t[..., :, None] * t[..., None, :]
+            dfd_dv, _ = self._drag_jacobians(a_norm, t, proj, current)
+            damping -= self._blocks_to_elements(self._shape_pairs_load_v, dfd_dv)
+        return self._assemble_general(damping)
+
+    # ------------------------------------------------------------------ mass
+    def mass_matrix_banded(self, q: np.ndarray | None = None) -> np.ndarray:
+        """Mass matrix M(q) incl. added mass, lower banded form (12, N) (kg).
+
+        With ``added_mass="normal"`` it depends on the tangent and needs ``q``.
+        """
+        if self.added_mass_model == "none" or self.added_mass_per_length == 0.0:
+            return self.structural_mass_banded.copy()
+        if self.added_mass_model == "isotropic":
+            return self.structural_mass_banded * (
+                (self.mass_per_length + self.added_mass_per_length) / self.mass_per_length
+            )
+        if q is None:
+            raise ValueError("mass_matrix_banded needs q with added_mass='normal'")
+        self._load_inputs(q, None)
+        ga = self._num_axial_points
+        a = self._q_points[:, :ga]
+        t = a / np.sqrt(np.einsum("egc,egc->eg", a, a))[..., None]
+        proj = np.eye(3) - t[..., :, None] * t[..., None, :]
+        added = self._blocks_to_elements(
+            self._shape_pairs_load_v, self.added_mass_per_length * proj
+        )
+        return self.structural_mass_banded + self._assemble_symmetric(added)
+
+    def accelerations(
+        self,
+        q: np.ndarray,
+        v: np.ndarray,
+        external_force: np.ndarray | None = None,
+        current: np.ndarray | None = None,
+    ) -> np.ndarray:
+        """Accelerations q'' = M(q)^-1 (f(q, v) + f_ext) of an unconstrained cable.
+
+        Parameters
+        ----------
+        q, v : ndarray, shape (N,)
+        external_force : ndarray, shape (N,), optional
+            Additional generalized force (N), e.g. from :meth:`point_force_vector`.
+        current : array_like, shape (3,), optional
+
+        Returns
+        -------
+        ndarray, shape (N,)
+        """
+        force = self.generalized_force(q, v, current)
+        if external_force is not None:
+            force += external_force
+        if self._constant_mass_scalar is not None:
+            return (self._constant_mass_scalar_inverse @ force.reshape(-1, 3)).ravel()
+        factor = scipy.linalg.cholesky_banded(self.mass_matrix_banded(q), lower=True)
+        return scipy.linalg.cho_solve_banded((factor, True), force)
+
+    # ------------------------------------------------------------------ helpers
+    def node_positions(self, q: np.ndarray) -> np.ndarray:
+        """Node positions, shape (n + 1, 3), world NED (m)."""
+        return np.asarray(q, dtype=float).reshape(self.num_nodes, 2, 3)[:, 0].copy()
+
+    def node_gradients(self, q: np.ndarray) -> np.ndarray:
+        """Node gradients r' = dr/dx, shape (n + 1, 3) (-)."""
+        return np.asarray(q, dtype=float).reshape(self.num_nodes, 2, 3)[:, 1].copy()
+
+    def node_arc_lengths(self) -> np.ndarray:
+        """Unstretched arc length of each node from end A, shape (n + 1,) (m)."""
+        return np.linspace(0.0, self.length, self.num_nodes)
+
+    def positions_at(self, q: np.ndarray, arc_lengths: Sequence[float]) -> np.ndarray:
+        """Positions at unstretched arc lengths ``arc_lengths`` (m), shape (k, 3) (m)."""
+        element, xi = self._locate(arc_lengths)
+        s, _, _ = _hermite(xi, self.element_length)
+        elements = self._element_view(np.ascontiguousarray(q, dtype=float))
+        return np.einsum("kj,kjc->kc", s, elements[element])
+
+    def _locate(self, arc_lengths: Sequence[float]) -> tuple[np.ndarray, np.ndarray]:
+        s = np.atleast_1d(np.asarray(arc_lengths, dtype=float))
+        if not np.all(np.isfinite(s)) or np.any(s < 0.0) or np.any(s > self.length * (1 + 1e-12)):
+            raise ValueError(
+                f"arc_length must be in [0, {self.length}] m, got {np.asarray(arc_lengths)!r}"
+            )
+        element = np.minimum((s / self.element_length).astype(int), self.num_elements - 1)
+        xi = s / self.element_length - element
+        return element, xi
+
+    def tension_at_nodes(self, q: np.ndarray) -> np.ndarray:
+        """Axial tension EA (|r'_i| - 1) from the node gradients, shape (n + 1,) (N).
+
+        Elastic part only. Pair with :meth:`node_arc_lengths`. The end values come from
+        the interpolated strain; the force on an attached body is best read from the
+        reaction (the generalized force at the end's coordinates).
+        """
+        gradients = np.asarray(q, dtype=float).reshape(self.num_nodes, 2, 3)[:, 1]
+        return self.axial_stiffness * (np.linalg.norm(gradients, axis=1) - 1.0)
+
+    def tension_at_gauss_points(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Axial tension at the axial Gauss points, where it is most accurate.
+
+        Returns
+        -------
+        arc_length : ndarray, shape (n * g,)
+            Unstretched arc length from end A (m).
+        tension : ndarray, shape (n * g,)
+            EA eps (N), elastic part only.
+        """
+        self._load_inputs(q, None)
+        a = self._q_points[:, : self._num_axial_points]
+        tension = self.axial_stiffness * (np.linalg.norm(a, axis=-1) - 1.0)
+        xi, _ = _gauss(self._num_axial_points)
+        arc = (np.arange(self.num_elements)[:, None] + xi[None, :]) * self.element_length
+        return arc.ravel(), tension.ravel()
+
+    def straight_configuration(self, start: Sequence[float], end: Sequence[float]) -> np.ndarray:
+        """Coordinates of the cable straight from ``start`` (node 0) to ``end`` (node n).
+
+        Nodes evenly spaced; gradients equal to the unit tangent times the stretch
+        ``|end - start| / L``.
+
+        Parameters
+        ----------
+        start, end : array_like, shape (3,)
+            World NED positions (m); must differ.
+
+        Returns
+        -------
+        ndarray, shape (N,)
+        """
+        p0 = require_vector("start", start, 3, "m")
+        p1 = require_vector("end", end, 3, "m")
+        chord = p1 - p0
+        if float(np.linalg.norm(chord)) == 0.0:
+            raise ValueError(f"start and end must differ [m], both are {p0.tolist()}")
+        fractions = np.linspace(0.0, 1.0, self.num_nodes)
+        q = np.empty((self.num_nodes, 2, 3))
+        q[:, 0] = p0 + fractions[:, None] * chord
+        q[:, 1] = chord / self.length
+        return q.ravel()
+
+    def point_force_vector(self, arc_length: float, force: Sequence[float]) -> np.ndarray:
+        """Generalized force of a point force at unstretched arc length ``arc_length``.
+
+        Parameters
+        ----------
+        arc_length : float
+            From end A, in [0, L] (m).
+        force : array_like, shape (3,)
+            World NED force (N).
+
+        Returns
+        -------
+        ndarray, shape (N,)
+            S(x)^T F (N); at a node only that node's position coordinates are loaded.
+        """
+        value = require_vector("force", force, 3, "N")
+        element, xi = self._locate([require_finite("arc_length", arc_length, "m")])
+        s, _, _ = _hermite(xi, self.element_length)
+        out = np.zeros(self.num_coordinates)
+        e = int(element[0])
+        out[6 * e : 6 * e + 12] = np.kron(s[0], value)
+        return out
+
+    def potential_energy(self, q: np.ndarray) -> float:
+        """Elastic energy plus the potential of weight less buoyancy (J)."""
+        self._load_inputs(q, None)
+        ga, gb = self._num_axial_points, self._num_bending_points
+        points = self._q_points
+        eps = np.linalg.norm(points[:, :ga], axis=-1) - 1.0
+        energy = 0.5 * self.axial_stiffness * float(np.sum(eps**2 @ self._weights_a))
+        if self.bending_stiffness:
+            ab_, bb_ = points[:, ga : ga + gb], points[:, ga + gb :]
+            A = np.einsum("egc,egc->eg", ab_, ab_)
+            B = np.einsum("egc,egc->eg", bb_, bb_)
+            C = np.einsum("egc,egc->eg", ab_, bb_)
+            energy += (
+                0.5
+                * self.bending_stiffness
+                * float(np.sum(((A * B - C * C) / A**3) @ self._weights_b))
+            )
+        return energy - float(self.gravity_force @ np.asarray(q, dtype=float))
+
+    def kinetic_energy(self, q: np.ndarray, v: np.ndarray) -> float:
+        """Kinetic energy 1/2 v^T M(q) v incl. added mass (J)."""
+        v = np.asarray(v, dtype=float)
+        mass = banded_to_dense(self.mass_matrix_banded(q))
+        return 0.5 * float(v @ mass @ v)

@@ -1,0 +1,382 @@
+r"""Static equilibrium of the ANCF cable by Newton's method with continuation.
+
+Solves ``f(q; u) + f_ends(u) = 0`` for the free coordinates of a still cable, where
+``f`` is :meth:`AncfCableModel.generalized_force` at zero velocity (elastic forces, weight
+less buoyancy and the steady drag of the current ``u`` on the still cable) and
+``f_ends`` the point loads at the ends (a body's wet weight and its drag
+``0.5 rho Cd A |u| u``). Pinned ends fix a node's position, clamped ends also its
+gradient (see :func:`~tow_drake.cable.ancf.fixed_coordinate_mask`).
+
+Method
+------
+- Start: both ends held and the chord at least the cable length: the straight stretched
+  line. Chord shorter (slack): the inextensible catenary of the cable's length through
+  both ends, sagging along the distributed load (weight, or the current's drag when the
+  cable is neutrally buoyant). One end free: the cable hanging straight from the held end
+  along the net weight.
+- Continuation on the current: the current is ramped ``u(lambda) = lambda u`` from 0 to 1
+  with adaptive steps (halved when Newton fails, doubled when it converges fast), so the
+  cable streams out gradually from the hanging (or catenary) shape.
+- Newton with the analytic banded tangent ``K = -df/dq`` (elastic + drag), solved by
+  :func:`scipy.linalg.solve_banded` with the fixed coordinates eliminated, and a
+  backtracking line search on the residual norm.
+
+Limits
+------
+Both ends held farther apart than ``L (1 + MAX_STATIC_STRAIN)`` raise ``ValueError``: a
+strain of 1 % is a tension of 0.01 EA (92 kN for the thesis cable), beyond the working
+load of any 41 mm tow cable and outside the small-strain elastic law. NaN inputs raise
+``ValueError``; a Newton that fails at the smallest continuation step raises
+``RuntimeError`` naming the continuation parameter and residual.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg
+import scipy.optimize
+
+from tow_drake._validation import require_vector
+from tow_drake.cable.ancf import LOWER_BANDWIDTH, AncfCableModel, CableEnd, fixed_coordinate_mask
+
+MAX_STATIC_STRAIN = 0.01  # largest mean strain of a cable held at both ends (-)
+_MIN_CONTINUATION_STEP = 1.0 / 1024.0  # smallest step of the current ramp (-)
+
+
+@dataclass
+class StaticSolution:
+    """The result of :func:`solve_static`.
+
+    Attributes
+    ----------
+    q : ndarray, shape (N,)
+        Equilibrium coordinates.
+    end_a_force, end_b_force : ndarray, shape (3,)
+        Force the cable applies to the support or body at each end, world NED (N), read
+        from the reaction at the end's fixed position coordinates (zero at a free end).
+    iterations : int
+        Newton iterations over all continuation steps.
+    continuation_steps : int
+        Accepted steps of the current ramp.
+    residual_norm : float
+        Largest residual force on a free coordinate at the end (N).
+    """
+
+    q: np.ndarray
+    end_a_force: np.ndarray
+    end_b_force: np.ndarray
+    iterations: int
+    continuation_steps: int
+    residual_norm: float
+
+
+class _FixedRows:
+    """Eliminates fixed coordinates from a general banded matrix (23, N)."""
+
+    def __init__(self, fixed: np.ndarray) -> None:
+        size = fixed.size
+        self.fixed_indices = np.flatnonzero(fixed)
+        rows, cols = [], []
+        for i in self.fixed_indices:
+            for j in range(max(0, i - LOWER_BANDWIDTH), min(size, i + LOWER_BANDWIDTH + 1)):
+                rows.append(LOWER_BANDWIDTH + i - j)
+                cols.append(j)
+        self.rows = np.array(rows, dtype=int)
+        self.cols = np.array(cols, dtype=int)
+
+    def apply(self, ab: np.ndarray) -> np.ndarray:
+        ab[:, self.fixed_indices] = 0.0
+        ab[self.rows, self.cols] = 0.0
+        ab[LOWER_BANDWIDTH, self.fixed_indices] = 1.0
+        return ab
+
+
+def _catenary_guess(
+    model: AncfCableModel, start: np.ndarray, end: np.ndarray, load_direction: np.ndarray
+) -> np.ndarray:
+    """Inextensible catenary of length L from ``start`` to ``end`` sagging along a unit
+    ``load_direction``; nodes evenly spaced in arc length, unit gradients."""
+    length = model.length
+    chord = end - start
+    drop = float(chord @ load_direction)  # along the load ("down")
+    across = chord - drop * load_direction
+    span = float(np.linalg.norm(across))
+    if span < 1e-6 * length:  # chord along the load: pick any perpendicular direction
+        trial = np.array([1.0, 0.0, 0.0])
+        if abs(trial @ load_direction) > 0.9:
+            trial = np.array([0.0, 1.0, 0.0])
+        across_unit = trial - (trial @ load_direction) * load_direction
+        across_unit /= np.linalg.norm(across_unit)
+        span = 1e-3 * length
+    else:
+        across_unit = across / span
+    target = np.sqrt(max(length**2 - drop**2, span**2 * (1 + 1e-9)))
+
+    def excess(log_a: float) -> float:
+        a = np.exp(log_a)
+        with np.errstate(over="ignore"):
+            return 2.0 * a * np.sinh(span / (2.0 * a)) - target
+
+    # 2 a sinh(h / 2a) decreases in a from infinity to h.
+    log_high = np.log(span) + 20.0
+    log_low = np.log(span) - 10.0
+    while excess(log_low) < 0.0:
+        log_low -= 5.0
+    a = float(np.exp(scipy.optimize.brentq(excess, log_low, log_high, xtol=1e-14)))
+    x0 = span / 2.0 + a * np.arcsinh(drop / (2.0 * a * np.sinh(span / (2.0 * a))))
+    arc = model.node_arc_lengths() * ((a * (np.sinh((span - x0) / a) + np.sinh(x0 / a))) / length)
+    x = x0 + a * np.arcsinh(arc / a - np.sinh(x0 / a))
+    y = a * (np.cosh(x0 / a) - np.cosh((x - x0) / a))
+    slope = (x - x0) / a
+    q = np.empty((model.num_nodes, 2, 3))
+    q[:, 0] = start + x[:, None] * across_unit + y[:, None] * load_direction
+    q[:, 1] = (
+        across_unit[None, :] / np.cosh(slope)[:, None]
+        - np.tanh(slope)[:, None] * (load_direction[None, :])
+    )
+    # Shift so the end positions are exact (the guess is only a starting point).
+    q[:, 0] += np.linspace(0.0, 1.0, model.num_nodes)[:, None] * (end - q[-1, 0])
+    return q.ravel()
+
+
+def _hanging_guess(
+    model: AncfCableModel, held: np.ndarray, held_at_a: bool, direction: np.ndarray
+) -> np.ndarray:
+    """Straight cable of length L hanging from ``held`` along a unit ``direction``."""
+    far = held + model.length * direction
+    return (
+        model.straight_configuration(held, far)
+        if held_at_a
+        else model.straight_configuration(far, held)
+    )
+
+
+def _end_loads(model: AncfCableModel, end: CableEnd, current: np.ndarray) -> np.ndarray:
+    load = np.zeros(3) if end.force is None else np.array(end.force, dtype=float)
+    if end.drag_area:
+        speed = float(np.linalg.norm(current))
+        load += 0.5 * model.water.density * end.drag_area * speed * current
+    return load
+
+
+def solve_static(
+    model: AncfCableModel,
+    end_a: CableEnd,
+    end_b: CableEnd,
+    *,
+    current: Sequence[float] | None = None,
+    initial: np.ndarray | None = None,
+    tolerance: float = 1e-9,
+    max_iterations: int = 40,
+) -> StaticSolution:
+    """Static equilibrium of a still cable held at its ends, in a uniform current.
+
+    Parameters
+    ----------
+    model : AncfCableModel
+        The discretised cable.
+    end_a, end_b : CableEnd
+        End conditions at node 0 and node n; at least one must be pinned or clamped.
+        Point loads (``force``, ``drag_area``) act on the end node.
+    current : array_like, shape (3,), optional
+        Uniform current, world NED (m/s). Default ``model.water.current``.
+    initial : ndarray, shape (N,), optional
+        Starting coordinates (its fixed coordinates are overwritten); default: the start
+        described in the module docstring. With ``initial`` the current is applied at once.
+    tolerance : float
+        Convergence when the largest residual on a free coordinate is below
+        ``tolerance`` times the load scale (total weight, end loads and drag) (-).
+    max_iterations : int
+        Newton iterations per continuation step.
+
+    Returns
+    -------
+    StaticSolution
+
+    Raises
+    ------
+    ValueError
+        Both ends free, NaN inputs, or both ends held farther apart than
+        ``L (1 + MAX_STATIC_STRAIN)``.
+    RuntimeError
+        Newton fails even at the smallest continuation step.
+    """
+    if not isinstance(model, AncfCableModel):
+        raise ValueError(f"model must be an AncfCableModel, got {type(model).__name__}")
+    u_full = (
+        model.current.copy() if current is None else require_vector("current", current, 3, "m/s")
+    )
+    n = model.num_elements
+    fixed = fixed_coordinate_mask(n, end_a.kind, end_b.kind)
+    if not fixed.any():
+        raise ValueError("solve_static needs at least one end pinned or clamped, both are free")
+    held_a = end_a.kind != "free"
+    held_b = end_b.kind != "free"
+    prescribed = np.zeros(model.num_coordinates)
+    for end, node in ((end_a, 0), (end_b, n)):
+        if end.kind != "free":
+            prescribed[6 * node : 6 * node + 3] = end.position
+        if end.kind == "clamped":
+            prescribed[6 * node + 3 : 6 * node + 6] = end.tangent
+    length = model.length
+    weight_direction = np.array([0.0, 0.0, np.sign(model.wet_weight_per_length)])
+
+    if held_a and held_b:
+        chord = np.asarray(end_b.position) - np.asarray(end_a.position)
+        distance = float(np.linalg.norm(chord))
+        if distance > length * (1.0 + MAX_STATIC_STRAIN):
+            raise ValueError(
+                f"end positions are {distance:.6g} m apart, farther than the cable of "
+                f"length {length:.6g} m can stretch to: the limit is "
+                f"L (1 + {MAX_STATIC_STRAIN}) = {length * (1 + MAX_STATIC_STRAIN):.6g} m "
+                f"(a strain of {MAX_STATIC_STRAIN:.0%}, tension "
+                f"{MAX_STATIC_STRAIN * model.axial_stiffness:.4g} N)"
+            )
+        if distance == 0.0 and not (end_a.kind == "clamped" or end_b.kind == "clamped"):
+            raise ValueError("pinned end positions must differ [m], both are the same point")
+    if initial is not None:
+        q = np.array(initial, dtype=float)
+        if q.shape != (model.num_coordinates,) or not np.all(np.isfinite(q)):
+            raise ValueError(
+                f"initial must be a finite vector of {model.num_coordinates} coordinates, "
+                f"got shape {q.shape}"
+            )
+        ramp_start = 1.0
+    else:
+        ramp_start = 0.0
+        if held_a and held_b:
+            start_pos = np.asarray(end_a.position, dtype=float)
+            end_pos = np.asarray(end_b.position, dtype=float)
+            if distance >= length:
+                q = model.straight_configuration(start_pos, end_pos)
+            else:
+                direction = weight_direction
+                if not direction.any():
+                    direction = u_full.copy()
+                    ramp_start = 1.0
+                    if not direction.any():
+                        direction = np.array([0.0, 0.0, 1.0])
+                direction = direction / np.linalg.norm(direction)
+                q = _catenary_guess(model, start_pos, end_pos, direction)
+        else:
+            end_held = end_a if held_a else end_b
+            end_free = end_b if held_a else end_a
+            net = model.wet_weight_per_length * length * np.array([0.0, 0.0, 1.0])
+            if end_free.force is not None:
+                net = net + np.asarray(end_free.force)
+            if not net.any():
+                net = u_full.copy()
+                ramp_start = 1.0
+                if not net.any():
+                    net = np.array([0.0, 0.0, 1.0])
+            direction = net / np.linalg.norm(net)
+            if end_held.kind == "clamped":
+                direction = np.asarray(end_held.tangent) * (1.0 if held_a else -1.0)
+            q = _hanging_guess(model, np.asarray(end_held.position), held_a, direction)
+    q[fixed] = prescribed[fixed]
+
+    free = ~fixed
+    eliminate = _FixedRows(fixed)
+    end_a_index = slice(0, 3)
+    end_b_index = slice(6 * n, 6 * n + 3)
+
+    def residual(q_: np.ndarray, lam: float) -> np.ndarray:
+        u = lam * u_full
+        r = model.static_force(q_, u)
+        r[end_a_index] += _end_loads(model, end_a, u)
+        r[end_b_index] += _end_loads(model, end_b, u)
+        return r
+
+    drag_scale = (
+        0.5
+        * model.water.density
+        * model.params.diameter
+        * model.params.normal_drag_coefficient
+        * float(u_full @ u_full)
+        * length
+    )
+    end_scale = sum(float(np.linalg.norm(_end_loads(model, e, u_full))) for e in (end_a, end_b))
+    force_scale = abs(model.wet_weight_per_length) * length + drag_scale + end_scale
+    force_scale = max(force_scale, 1e-6 * model.axial_stiffness)
+    threshold = tolerance * force_scale
+
+    def newton(q_start: np.ndarray, lam: float) -> tuple[np.ndarray, bool, int, float]:
+        q_ = q_start.copy()
+        r = residual(q_, lam)
+        r[fixed] = 0.0
+        norm = float(np.max(np.abs(r)))
+        for iteration in range(1, max_iterations + 1):
+            if norm <= threshold:
+                return q_, True, iteration - 1, norm
+            ab = eliminate.apply(model.stiffness_banded(q_, None, lam * u_full))
+            try:
+                step = scipy.linalg.solve_banded(
+                    (LOWER_BANDWIDTH, LOWER_BANDWIDTH), ab, r, check_finite=False
+                )
+            except (np.linalg.LinAlgError, ValueError):
+                return q_, False, iteration, norm
+            if not np.all(np.isfinite(step)):
+                return q_, False, iteration, norm
+            step[fixed] = 0.0
+            # Limit a step to a tenth of the cable length in any position coordinate.
+            largest = float(np.max(np.abs(step.reshape(-1, 2, 3)[:, 0])))
+            alpha = min(1.0, 0.1 * length / largest) if largest > 0 else 1.0
+            base = float(np.linalg.norm(r))
+            for _ in range(30):
+                trial = q_ + alpha * step
+                r_trial = residual(trial, lam)
+                r_trial[fixed] = 0.0
+                if (
+                    np.all(np.isfinite(r_trial))
+                    and np.linalg.norm(r_trial) <= (1.0 - 1e-4 * alpha) * base
+                ):
+                    break
+                alpha *= 0.5
+            else:
+                return q_, False, iteration, norm
+            q_, r = trial, r_trial
+            norm = float(np.max(np.abs(r)))
+        return q_, norm <= threshold, max_iterations, norm
+
+    total_iterations = 0
+    steps = 0
+    lam = ramp_start
+    step_size = 1.0 if ramp_start == 0.0 and not u_full.any() else 0.25
+    q, ok, its, norm = newton(q, lam)
+    total_iterations += its
+    if not ok:
+        raise RuntimeError(
+            f"static Newton did not converge at the start (current scaled by {lam:.4g}): "
+            f"residual {norm:.4g} N after {its} iterations"
+        )
+    while lam < 1.0:
+        target = min(1.0, lam + step_size)
+        q_new, ok, its, norm = newton(q, target)
+        total_iterations += its
+        if ok:
+            q, lam = q_new, target
+            steps += 1
+            if its <= 6:
+                step_size = min(1.0, 2.0 * step_size)
+        else:
+            step_size *= 0.5
+            if step_size < _MIN_CONTINUATION_STEP:
+                raise RuntimeError(
+                    f"static Newton did not converge with the current scaled by {target:.4g} "
+                    f"(from {lam:.4g}): residual {norm:.4g} N"
+                )
+    r = residual(q, 1.0)
+    end_a_force = r[end_a_index].copy() if held_a else np.zeros(3)
+    end_b_force = r[end_b_index].copy() if held_b else np.zeros(3)
+    free_residual = float(np.max(np.abs(r[free]))) if free.any() else 0.0
+    return StaticSolution(
+        q=q,
+        end_a_force=end_a_force,
+        end_b_force=end_b_force,
+        iterations=total_iterations,
+        continuation_steps=steps,
+        residual_norm=free_residual,
+    )
