@@ -1,0 +1,625 @@
+"""Long-crested deep-water waves, the JONSWAP spectrum, and wave loads on a ship at zero speed.
+
+Wave field
+----------
+The free surface (elevation positive *up*, i.e. -z in NED) is a sum of components
+
+    zeta(x, y, t) = sum_i a_i cos(omega_i t - k_i (x cos(mu) + y sin(mu)) + eps_i),
+
+with deep-water dispersion omega^2 = g k, so the phase speed is c = omega / k = g / omega.
+(x, y) are horizontal coordinates in the ship's body axes (x forward, y starboard) with the
+origin at the ship's centre; mu is the direction the waves travel in, from x toward y:
+mu = 0 following sea, mu = pi/2 beam sea from port (travelling to starboard), mu = pi head
+sea (Fossen's encounter angle beta). The thesis writes its wave as A sin(k x - omega t):
+that is one component with mu = 0 in its own x and eps = pi/2.
+
+- Regular wave: one component. The thesis's Table 1: height 5.5 m, length 288 m,
+  k = 2 pi / 288 = 0.02182 rad/m, omega = sqrt(g k) = 0.4626 rad/s, c = 21.21 m/s.
+- Irregular sea: JONSWAP spectrum in the DNV-RP-C205 (2010, 3.5.5) / ITTC form
+
+      S(omega) = A_gamma (5/16) Hs^2 omega_p^4 omega^-5 exp(-5/4 (omega/omega_p)^-4)
+                 gamma^exp(-(omega - omega_p)^2 / (2 sigma^2 omega_p^2)),
+      A_gamma = 1 - 0.287 ln(gamma), sigma = 0.07 (omega <= omega_p), 0.09 (omega > omega_p),
+
+  sampled on [0.5, 4] omega_p (by default; 99.7 % of the variance for gamma = 3.3) by
+  ``num_components`` components with amplitudes a_i = sqrt(2 S(omega_i) d omega_i) and
+  phases eps_i uniform on [0, 2 pi) from ``numpy.random.default_rng(seed)``.
+  Frequencies are either *equal-area* (each component carries the same variance; no common
+  period, the resolution is finest at the peak; default) or *equal-spacing* (integer
+  multiples of d omega, so the record repeats exactly after 2 pi / d omega).
+  :attr:`WaveField.record_length_limit` states the record length the sampling is good for:
+  2 pi / d omega for equal spacing (1,030 s with the defaults' 300 components), 2 pi / d omega
+  of the bin that holds the peak for equal area (11,200 s with the defaults).
+
+Wave loads (Froude-Krylov, no diffraction, zero speed; a box-like hull of waterplane length
+L_w = Cwp L and breadth B, draft d)
+-------------------------------------------------------------------------------------------
+Per component (a, omega, k, eps), psi = omega t + eps, kx = k cos(mu), ky = k sin(mu):
+
+- roll moment (effective wave slope): M4 = -m g GM r k sin(mu) s_x a sin(psi), the
+  hydrostatic moment of the water surface slope -d zeta / d y averaged along the length,
+  reduced by the IMO effective wave-slope coefficient r = 0.73 + 0.6 OG / d (IMO 2008
+  IS Code, Part A, 2.3.4). s_x = sinc(kx L_w / 2) (= 1 in beam sea).
+- heave force (+down): F3 = -rho g Awp exp(-k d) s_x s_y a cos(psi), the undisturbed
+  pressure at the keel over the waterplane area, s_y = sinc(ky B / 2).
+- pitch moment (+bow up): M5 = rho g B exp(-k d) s_y a 2 h^2 f(kx h) sin(psi), h = L_w / 2,
+  f(x) = (sin x - x cos x) / x^2 (the first moment of the elevation along the length;
+  zero in beam sea).
+
+Symbols
+-------
+==========  ==============================================  ===========
+symbol      meaning                                         unit
+==========  ==============================================  ===========
+a, H        component amplitude, regular-wave height 2 a    m
+omega, k    wave frequency, wavenumber                      rad/s, rad/m
+eps         component phase                                 rad
+mu          wave travel direction from body x toward y      rad
+Hs, Tp      significant wave height, peak period            m, s
+omega_p     2 pi / Tp                                       rad/s
+gamma       JONSWAP peak-enhancement factor                 -
+m0          spectral variance int S d omega = Hs^2 / 16     m^2
+r           effective wave-slope coefficient                -
+==========  ==============================================  ===========
+"""
+
+import itertools
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from pydrake.systems.framework import BasicVector, LeafSystem
+
+from tow_drake._validation import require_finite, require_in_range, require_positive
+from tow_drake.params import GRAVITY, WaterParams
+from tow_drake.ship_roll import ShipParams
+
+__all__ = [
+    "FREQUENCY_SPACINGS",
+    "IrregularSeaParams",
+    "JonswapParams",
+    "RegularWaveParams",
+    "WaveElevationSource",
+    "WaveField",
+    "WaveLoadSource",
+    "WaveLoads",
+    "deep_water_frequency",
+    "deep_water_wavenumber",
+    "jonswap_spectrum",
+    "spectral_moment",
+]
+
+FREQUENCY_SPACINGS = ("equal_area", "equal_spacing")
+BEAM_SEA_FROM_PORT = math.pi / 2.0  # waves travelling toward starboard (rad)
+
+
+def deep_water_wavenumber(frequency, gravity: float = GRAVITY):
+    """k = omega^2 / g (rad/m) for ``frequency`` omega (rad/s), scalar or array."""
+    return np.asarray(frequency, dtype=float) ** 2 / gravity
+
+
+def deep_water_frequency(wavenumber, gravity: float = GRAVITY):
+    """omega = sqrt(g k) (rad/s) for ``wavenumber`` k (rad/m), scalar or array."""
+    return np.sqrt(gravity * np.asarray(wavenumber, dtype=float))
+
+
+@dataclass
+class RegularWaveParams:
+    """A regular (single-component) deep-water wave; defaults: the thesis's Table 1.
+
+    Attributes
+    ----------
+    height : float
+        Crest-to-trough height H = 2 a (m). Default 5.5.
+    wavelength : float
+        lambda = 2 pi / k (m). Default 288.0.
+    direction : float
+        Travel direction mu from body x toward starboard (rad). Default pi/2 (beam sea from
+        port).
+    phase : float
+        eps (rad). Default 0; the thesis's A sin(k x - omega t) is eps = pi/2.
+    """
+
+    height: float = 5.5
+    wavelength: float = 288.0
+    direction: float = BEAM_SEA_FROM_PORT
+    phase: float = 0.0
+
+    def __post_init__(self) -> None:
+        self.height = require_positive("RegularWaveParams.height", self.height, "m")
+        self.wavelength = require_positive("RegularWaveParams.wavelength", self.wavelength, "m")
+        self.direction = require_finite("RegularWaveParams.direction", self.direction, "rad")
+        self.phase = require_finite("RegularWaveParams.phase", self.phase, "rad")
+
+    @property
+    def amplitude(self) -> float:
+        """a = H / 2 (m)."""
+        return 0.5 * self.height
+
+    @property
+    def wavenumber(self) -> float:
+        """k = 2 pi / lambda (rad/m)."""
+        return 2.0 * math.pi / self.wavelength
+
+    def frequency(self, gravity: float = GRAVITY) -> float:
+        """omega = sqrt(g k) (rad/s); 0.4626 for the thesis wave."""
+        return float(deep_water_frequency(self.wavenumber, gravity))
+
+    def period(self, gravity: float = GRAVITY) -> float:
+        """T = 2 pi / omega (s)."""
+        return 2.0 * math.pi / self.frequency(gravity)
+
+    def phase_speed(self, gravity: float = GRAVITY) -> float:
+        """c = omega / k = g / omega (m/s); 21.21 for the thesis wave."""
+        return self.frequency(gravity) / self.wavenumber
+
+    @classmethod
+    def from_period(cls, height: float, period: float, gravity: float = GRAVITY, **kwargs):
+        """A wave of ``height`` (m) and ``period`` (s), lambda = g T^2 / (2 pi)."""
+        period = require_positive("period", period, "s")
+        return cls(height=height, wavelength=gravity * period**2 / (2.0 * math.pi), **kwargs)
+
+
+@dataclass
+class JonswapParams:
+    """A JONSWAP sea state (DNV-RP-C205 form).
+
+    Attributes
+    ----------
+    significant_height : float
+        Hs = 4 sqrt(m0) (m), in (0, inf). Default 5.5 (the thesis's wave height).
+    peak_period : float
+        Tp (s), in (0, inf). Default 12.0.
+    peak_enhancement : float
+        gamma (-), in [1, 7] (the range of DNV's normalisation; 1 is Pierson-Moskowitz).
+        Default 3.3.
+    """
+
+    significant_height: float = 5.5
+    peak_period: float = 12.0
+    peak_enhancement: float = 3.3
+
+    def __post_init__(self) -> None:
+        self.significant_height = require_positive(
+            "JonswapParams.significant_height", self.significant_height, "m"
+        )
+        self.peak_period = require_positive("JonswapParams.peak_period", self.peak_period, "s")
+        self.peak_enhancement = require_in_range(
+            "JonswapParams.peak_enhancement", self.peak_enhancement, 1.0, 7.0, "(-)"
+        )
+
+    @property
+    def peak_frequency(self) -> float:
+        """omega_p = 2 pi / Tp (rad/s)."""
+        return 2.0 * math.pi / self.peak_period
+
+
+@dataclass
+class IrregularSeaParams:
+    """A long-crested irregular sea synthesised from a JONSWAP spectrum.
+
+    Attributes
+    ----------
+    spectrum : JonswapParams
+        The sea state. Default Hs 5.5 m, Tp 12 s, gamma 3.3.
+    direction : float
+        Travel direction mu (rad). Default pi/2 (beam sea from port).
+    num_components : int
+        Number of components, at least 1. Default 300.
+    frequency_spacing : str
+        "equal_area" (default) or "equal_spacing".
+    min_frequency_ratio, max_frequency_ratio : float
+        The sampled band [min, max] omega_p (-). Default 0.5 and 4.0.
+    seed : int
+        Seed of the phases' ``numpy.random.default_rng``. Default 0.
+    """
+
+    spectrum: JonswapParams = field(default_factory=JonswapParams)
+    direction: float = BEAM_SEA_FROM_PORT
+    num_components: int = 300
+    frequency_spacing: str = "equal_area"
+    min_frequency_ratio: float = 0.5
+    max_frequency_ratio: float = 4.0
+    seed: int = 0
+
+    def __post_init__(self) -> None:
+        if isinstance(self.spectrum, dict):
+            self.spectrum = JonswapParams(**self.spectrum)
+        else:
+            self.spectrum = JonswapParams(
+                significant_height=self.spectrum.significant_height,
+                peak_period=self.spectrum.peak_period,
+                peak_enhancement=self.spectrum.peak_enhancement,
+            )
+        self.direction = require_finite("IrregularSeaParams.direction", self.direction, "rad")
+        if int(self.num_components) != self.num_components or self.num_components < 1:
+            raise ValueError(
+                "IrregularSeaParams.num_components must be an integer in [1, inf), "
+                f"got {self.num_components!r}"
+            )
+        self.num_components = int(self.num_components)
+        if self.frequency_spacing not in FREQUENCY_SPACINGS:
+            raise ValueError(
+                f"IrregularSeaParams.frequency_spacing must be one of {FREQUENCY_SPACINGS}, "
+                f"got {self.frequency_spacing!r}"
+            )
+        self.min_frequency_ratio = require_positive(
+            "IrregularSeaParams.min_frequency_ratio", self.min_frequency_ratio, "(-)"
+        )
+        self.max_frequency_ratio = require_finite(
+            "IrregularSeaParams.max_frequency_ratio", self.max_frequency_ratio, "(-)"
+        )
+        if self.max_frequency_ratio <= self.min_frequency_ratio:
+            raise ValueError(
+                "IrregularSeaParams.max_frequency_ratio must exceed min_frequency_ratio "
+                f"({self.min_frequency_ratio}), got {self.max_frequency_ratio}"
+            )
+        self.seed = int(self.seed)
+
+
+def jonswap_spectrum(frequency, params: JonswapParams):
+    """One-sided JONSWAP spectral density S(omega) (m^2 s / rad), DNV-RP-C205 3.5.5.
+
+    Parameters
+    ----------
+    frequency : float or ndarray
+        omega (rad/s); values <= 0 give 0.
+    params : JonswapParams
+
+    Returns
+    -------
+    float or ndarray, same shape as ``frequency``
+    """
+    omega = np.asarray(frequency, dtype=float)
+    omega_p = params.peak_frequency
+    gamma = params.peak_enhancement
+    hs = params.significant_height
+    positive = omega > 0.0
+    w = np.where(positive, omega, 1.0)
+    pierson_moskowitz = (
+        5.0 / 16.0 * hs**2 * omega_p**4 * w**-5.0 * np.exp(-1.25 * (w / omega_p) ** -4.0)
+    )
+    sigma = np.where(w <= omega_p, 0.07, 0.09)
+    peak_shape = gamma ** np.exp(-0.5 * ((w - omega_p) / (sigma * omega_p)) ** 2)
+    normalisation = 1.0 - 0.287 * math.log(gamma)
+    density = np.where(positive, normalisation * pierson_moskowitz * peak_shape, 0.0)
+    return density if density.ndim else float(density)
+
+
+def spectral_moment(
+    params: JonswapParams, order: int = 0, band: tuple[float, float] | None = None
+) -> float:
+    """m_n = int omega^n S(omega) d omega over ``band`` (rad/s; default (0, inf)).
+
+    Integrated with ``scipy.integrate.quad`` split at the peak. m0 is close to Hs^2 / 16
+    (within 0.5 % for gamma in [1, 7] with DNV's normalisation).
+    """
+    from scipy.integrate import quad
+
+    low, high = (0.0, math.inf) if band is None else band
+    omega_p = params.peak_frequency
+    points = sorted({low, min(max(omega_p, low), high), high})
+    total = 0.0
+    for start, stop in itertools.pairwise(points):
+        if stop > start:
+            value, _ = quad(
+                lambda w: w**order * jonswap_spectrum(w, params), start, stop, limit=200
+            )
+            total += value
+    return total
+
+
+@dataclass(frozen=True)
+class WaveField:
+    """A long-crested wave field: components (a_i, omega_i, k_i, eps_i) and direction mu.
+
+    Build it with :meth:`regular` or :meth:`irregular`.
+
+    Attributes
+    ----------
+    amplitudes, frequencies, wavenumbers, phases : ndarray, shape (n,)
+        a (m), omega (rad/s), k (rad/m), eps (rad).
+    direction : float
+        mu (rad).
+    bin_widths : ndarray, shape (n,)
+        d omega of each component (rad/s); 0 for a regular wave.
+    record_length_limit : float
+        Record length the frequency sampling is good for (s); inf for a regular wave.
+    """
+
+    amplitudes: np.ndarray
+    frequencies: np.ndarray
+    wavenumbers: np.ndarray
+    phases: np.ndarray
+    direction: float
+    bin_widths: np.ndarray
+    record_length_limit: float
+
+    @classmethod
+    def regular(
+        cls, params: RegularWaveParams | None = None, water: WaterParams | None = None
+    ) -> "WaveField":
+        """The single component of a regular wave (default: the thesis's Table 1)."""
+        params = RegularWaveParams() if params is None else params
+        gravity = _gravity(water)
+        return cls(
+            amplitudes=np.array([params.amplitude]),
+            frequencies=np.array([params.frequency(gravity)]),
+            wavenumbers=np.array([params.wavenumber]),
+            phases=np.array([params.phase]),
+            direction=params.direction,
+            bin_widths=np.zeros(1),
+            record_length_limit=math.inf,
+        )
+
+    @classmethod
+    def irregular(
+        cls, params: IrregularSeaParams | None = None, water: WaterParams | None = None
+    ) -> "WaveField":
+        """Random-phase components of a JONSWAP sea (see the module docstring)."""
+        params = IrregularSeaParams() if params is None else params
+        gravity = _gravity(water)
+        spectrum = params.spectrum
+        omega_p = spectrum.peak_frequency
+        low = params.min_frequency_ratio * omega_p
+        high = params.max_frequency_ratio * omega_p
+        n = params.num_components
+        if params.frequency_spacing == "equal_spacing":
+            spacing = (high - low) / n
+            # integer multiples of the spacing (a shift of at most half a bin), so that the
+            # record repeats exactly after 2 pi / spacing
+            first = round((low + 0.5 * spacing) / spacing)
+            frequencies = (first + np.arange(n)) * spacing
+            widths = np.full(n, spacing)
+            amplitudes = np.sqrt(2.0 * jonswap_spectrum(frequencies, spectrum) * widths)
+            limit = 2.0 * math.pi / widths[0]
+        else:
+            from scipy.integrate import cumulative_trapezoid
+
+            grid = np.linspace(low, high, max(20_000, 40 * n))
+            cumulative = cumulative_trapezoid(jonswap_spectrum(grid, spectrum), grid, initial=0.0)
+            variance = cumulative[-1]
+            edges = np.interp(np.linspace(0.0, variance, n + 1), cumulative, grid)
+            frequencies = np.interp((np.arange(n) + 0.5) * variance / n, cumulative, grid)
+            widths = np.diff(edges)
+            amplitudes = np.full(n, math.sqrt(2.0 * variance / n))
+            peak_bin = min(int(np.searchsorted(edges, omega_p)) - 1, n - 1)
+            limit = 2.0 * math.pi / widths[max(peak_bin, 0)]
+        rng = np.random.default_rng(params.seed)
+        phases = rng.uniform(0.0, 2.0 * math.pi, n)
+        return cls(
+            amplitudes=amplitudes,
+            frequencies=frequencies,
+            wavenumbers=deep_water_wavenumber(frequencies, gravity),
+            phases=phases,
+            direction=params.direction,
+            bin_widths=widths,
+            record_length_limit=float(limit),
+        )
+
+    @property
+    def variance(self) -> float:
+        """sum a_i^2 / 2 (m^2), the variance of the synthesised elevation."""
+        return float(0.5 * np.sum(self.amplitudes**2))
+
+    def elevation(self, time, x: float = 0.0, y: float = 0.0) -> np.ndarray:
+        """zeta(x, y, t) (m, positive up) at body-axis point (x, y) (m).
+
+        Parameters
+        ----------
+        time : float or ndarray, shape (N,)
+            t (s).
+
+        Returns
+        -------
+        ndarray, shape (N,) (0-d for a scalar ``time``)
+        """
+        t = np.asarray(time, dtype=float)
+        along = x * math.cos(self.direction) + y * math.sin(self.direction)
+        argument = np.multiply.outer(t, self.frequencies) - self.wavenumbers * along + self.phases
+        return np.cos(argument) @ self.amplitudes
+
+
+def _gravity(water: WaterParams | None) -> float:
+    water = WaterParams() if water is None else water
+    return require_positive("WaterParams.gravity", water.gravity, "m/s^2")
+
+
+def _sinc(x: np.ndarray) -> np.ndarray:
+    """sin(x) / x (unnormalised)."""
+    return np.sinc(np.asarray(x) / math.pi)
+
+
+def _first_moment_shape(x: np.ndarray) -> np.ndarray:
+    """(sin x - x cos x) / x^2, odd, ~ x / 3 near 0."""
+    x = np.asarray(x, dtype=float)
+    small = np.abs(x) < 1e-4
+    safe = np.where(small, 1.0, x)
+    return np.where(small, x / 3.0, (np.sin(safe) - safe * np.cos(safe)) / safe**2)
+
+
+class WaveLoads:
+    """Froude-Krylov heave force, roll moment and pitch moment of a wave field on a ship.
+
+    Each load is sum_i a_i (c_i cos(psi_i) + s_i sin(psi_i)), psi_i = omega_i t + eps_i,
+    with the per-component coefficients of the module docstring.
+
+    Parameters
+    ----------
+    wave_field : WaveField
+    ship : ShipParams, optional
+        Default: the thesis LNG carrier.
+    water : WaterParams, optional
+        Default sea water.
+
+    Attributes
+    ----------
+    cos_coefficients, sin_coefficients : ndarray, shape (3, n)
+        Rows: heave force (N / m), roll moment (N m / m), pitch moment (N m / m) per metre
+        of component amplitude.
+    """
+
+    def __init__(
+        self,
+        wave_field: WaveField,
+        ship: ShipParams | None = None,
+        water: WaterParams | None = None,
+    ) -> None:
+        self.wave_field = wave_field
+        self.ship = ShipParams() if ship is None else ship
+        self.water = WaterParams() if water is None else water
+        rho = require_positive("WaterParams.density", self.water.density, "kg/m^3")
+        gravity = _gravity(self.water)
+        k = wave_field.wavenumbers
+        kx = k * math.cos(wave_field.direction)
+        ky = k * math.sin(wave_field.direction)
+        waterplane_length = self.ship.waterplane_coefficient_value(self.water) * self.ship.length
+        breadth = self.ship.breadth
+        along_length = _sinc(kx * waterplane_length / 2.0)
+        across_beam = _sinc(ky * breadth / 2.0)
+        keel_pressure = np.exp(-k * self.ship.draft)
+        weight = self.ship.displacement_mass * gravity
+        slope = self.ship.wave_slope_coefficient_value()
+        half = waterplane_length / 2.0
+        n = k.size
+        self.cos_coefficients = np.zeros((3, n))
+        self.sin_coefficients = np.zeros((3, n))
+        self.cos_coefficients[0] = (
+            -rho
+            * gravity
+            * self.ship.waterplane_area(self.water)
+            * keel_pressure
+            * along_length
+            * across_beam
+        )
+        self.sin_coefficients[1] = (
+            -weight * self.ship.metacentric_height * slope * ky * along_length
+        )
+        self.sin_coefficients[2] = (
+            rho
+            * gravity
+            * breadth
+            * keel_pressure
+            * across_beam
+            * 2.0
+            * half**2
+            * _first_moment_shape(kx * half)
+        )
+        self._cos_weights = self.cos_coefficients * wave_field.amplitudes
+        self._sin_weights = self.sin_coefficients * wave_field.amplitudes
+
+    def loads(self, time) -> np.ndarray:
+        """[heave force (N, +down), roll moment (N m), pitch moment (N m, +bow up)].
+
+        Parameters
+        ----------
+        time : float or ndarray, shape (N,)
+
+        Returns
+        -------
+        ndarray, shape (3,) for a scalar ``time``, else (N, 3)
+        """
+        t = np.asarray(time, dtype=float)
+        argument = np.multiply.outer(t, self.wave_field.frequencies) + self.wave_field.phases
+        return np.cos(argument) @ self._cos_weights.T + np.sin(argument) @ self._sin_weights.T
+
+    def roll_moment(self, time) -> np.ndarray:
+        """Roll moment (N m) at ``time`` (s), shape of ``time``."""
+        return self.loads(time)[..., 1]
+
+    def elevation(self, time) -> np.ndarray:
+        """Elevation at the ship's centre (m, positive up)."""
+        return self.wave_field.elevation(time)
+
+
+class WaveElevationSource(LeafSystem):
+    """Wave elevation at a fixed point: zeta(x, y, t) = sum_i a_i cos(omega_i t - k_i X + eps_i).
+
+    .. pydrake_system::
+
+        name: WaveElevationSource
+        output_ports:
+        - elevation
+
+    ``elevation`` (1, m, positive up) at the body-axis point ``position`` (m).
+    """
+
+    def __init__(self, wave_field: WaveField, position: tuple[float, float] = (0.0, 0.0)):
+        super().__init__()
+        self.wave_field = wave_field
+        self.position = (
+            require_finite("position x", position[0], "m"),
+            require_finite("position y", position[1], "m"),
+        )
+        self._elevation_output = self.DeclareVectorOutputPort(
+            "elevation", 1, self._calc_elevation, prerequisites_of_calc={self.time_ticket()}
+        )
+
+    def _calc_elevation(self, context, output: BasicVector) -> None:
+        x, y = self.position
+        output.SetAtIndex(0, float(self.wave_field.elevation(context.get_time(), x, y)))
+
+
+class WaveLoadSource(LeafSystem):
+    """Froude-Krylov wave loads on a ship at zero speed (see :class:`WaveLoads`).
+
+    tau(t) = sum_i a_i (c_i cos(omega_i t + eps_i) + s_i sin(omega_i t + eps_i)).
+
+    .. pydrake_system::
+
+        name: WaveLoadSource
+        output_ports:
+        - elevation
+        - heave_force
+        - roll_moment
+        - pitch_moment
+        - wave_loads
+
+    ``elevation`` (1, m, positive up, at the ship's centre); ``heave_force`` (1, N, +down);
+    ``roll_moment`` (1, N m, +starboard down); ``pitch_moment`` (1, N m, +bow up);
+    ``wave_loads`` (3: the three loads in that order, for
+    :class:`~tow_drake.ship_roll.ShipHeaveRollPitch`).
+
+    Parameters
+    ----------
+    wave_field : WaveField
+    ship : ShipParams, optional
+    water : WaterParams, optional
+    """
+
+    def __init__(
+        self,
+        wave_field: WaveField,
+        ship: ShipParams | None = None,
+        water: WaterParams | None = None,
+    ) -> None:
+        super().__init__()
+        self.wave_loads = WaveLoads(wave_field, ship, water)
+        time_only = {self.time_ticket()}
+        self._elevation_output = self.DeclareVectorOutputPort(
+            "elevation", 1, self._calc_elevation, prerequisites_of_calc=time_only
+        )
+        self._heave_force_output = self.DeclareVectorOutputPort(
+            "heave_force", 1, self._make_single_load(0), prerequisites_of_calc=time_only
+        )
+        self._roll_moment_output = self.DeclareVectorOutputPort(
+            "roll_moment", 1, self._make_single_load(1), prerequisites_of_calc=time_only
+        )
+        self._pitch_moment_output = self.DeclareVectorOutputPort(
+            "pitch_moment", 1, self._make_single_load(2), prerequisites_of_calc=time_only
+        )
+        self._wave_loads_output = self.DeclareVectorOutputPort(
+            "wave_loads", 3, self._calc_wave_loads, prerequisites_of_calc=time_only
+        )
+
+    def _calc_elevation(self, context, output: BasicVector) -> None:
+        output.SetAtIndex(0, float(self.wave_loads.elevation(context.get_time())))
+
+    def _make_single_load(self, index: int):
+        def calc(context, output: BasicVector) -> None:
+            output.SetAtIndex(0, float(self.wave_loads.loads(context.get_time())[index]))
+
+        return calc
+
+    def _calc_wave_loads(self, context, output: BasicVector) -> None:
+        output.SetFromVector(self.wave_loads.loads(context.get_time()))
