@@ -1,0 +1,248 @@
+"""Waves -> ship roll: the thesis's LNG carrier in its regular wave and in a JONSWAP sea.
+
+Builds, for each sea, the Diagram
+
+    WaveLoadSource --roll_moment--> ShipRoll (linear and nonlinear)
+
+simulates it with Drake's Simulator, logs with LogVectorOutput, and writes to the output
+directory (whole or not at all):
+
+- ``regular_wave.png``, ``jonswap.png``: elevation (m), roll moment (N m) and roll angle
+  (deg, both model variants) against time;
+- ``summary.json``: the roll natural period, the response amplitudes and the analytic
+  steady amplitude of the linear model in the regular wave;
+- ``animation.html``: a Meshcat recording of a box hull rolling on the wave surface
+  (self-contained; open it in a browser).
+
+Run ``python diagrams/ship_roll_waves.py --duration 20`` for a short run.
+"""
+
+import argparse
+import json
+import math
+import shutil
+import tempfile
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import matplotlib.pyplot as plt
+import numpy as np
+from pydrake.geometry import Box, Rgba, StartMeshcat
+from pydrake.math import RigidTransform, RotationMatrix
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import LogVectorOutput
+
+from tow_drake.ship_roll import ShipParams, ShipRoll, linear_state_space, roll_coefficients
+from tow_drake.waves import IrregularSeaParams, RegularWaveParams, WaveField, WaveLoadSource
+
+LOG_PERIOD = 0.1  # s
+HULL_DEPTH = 26.0  # moulded depth of the display hull (m); not a thesis value
+HULL_RGBA = Rgba(0.75, 0.2, 0.15, 1.0)
+WATER_RGBA = Rgba(0.1, 0.35, 0.7, 0.6)
+NUM_WATER_STRIPS = 40
+WATER_HALF_WIDTH = 300.0  # m, across the wave direction shown
+WATER_LENGTH = 500.0  # m
+
+
+def simulate_sea(wave_field: WaveField, ship: ShipParams, duration: float) -> dict:
+    """Simulate wave -> roll for both model variants; return the logs as arrays."""
+    builder = DiagramBuilder()
+    source = builder.AddSystem(WaveLoadSource(wave_field, ship))
+    source.set_name("waves")
+    loggers = {}
+    for variant in ("linear", "nonlinear"):
+        roll = builder.AddSystem(ShipRoll(ship, variant))
+        roll.set_name(f"roll_{variant}")
+        builder.Connect(source.GetOutputPort("roll_moment"), roll.GetInputPort("roll_moment"))
+        loggers[variant] = LogVectorOutput(roll.GetOutputPort("roll_angle"), builder, LOG_PERIOD)
+    elevation_logger = LogVectorOutput(source.GetOutputPort("elevation"), builder, LOG_PERIOD)
+    moment_logger = LogVectorOutput(source.GetOutputPort("roll_moment"), builder, LOG_PERIOD)
+    diagram = builder.Build()
+    simulator = Simulator(diagram)
+    simulator.get_mutable_integrator().set_target_accuracy(1e-7)
+    simulator.AdvanceTo(duration)
+    context = simulator.get_context()
+    result = {
+        "time": elevation_logger.FindLog(context).sample_times(),
+        "elevation": elevation_logger.FindLog(context).data()[0],
+        "roll_moment": moment_logger.FindLog(context).data()[0],
+    }
+    for variant, logger in loggers.items():
+        result[f"roll_{variant}"] = logger.FindLog(context).data()[0]
+    return result
+
+
+def plot_sea(result: dict, title: str, path: Path) -> None:
+    """Three stacked panels: elevation, roll moment, roll angle in degrees."""
+    figure, axes = plt.subplots(3, 1, figsize=(9, 7), sharex=True)
+    time = result["time"]
+    axes[0].plot(time, result["elevation"], color="tab:blue")
+    axes[0].set_ylabel("elevation (m)")
+    axes[1].plot(time, result["roll_moment"], color="tab:green")
+    axes[1].set_ylabel("roll moment (N m)")
+    axes[2].plot(time, np.degrees(result["roll_linear"]), label="linear")
+    axes[2].plot(time, np.degrees(result["roll_nonlinear"]), "--", label="nonlinear")
+    axes[2].set_ylabel("roll angle (deg)")
+    axes[2].set_xlabel("time (s)")
+    axes[2].legend(loc="upper right")
+    for axis in axes:
+        axis.grid(True, alpha=0.3)
+    axes[0].set_title(title)
+    figure.tight_layout()
+    figure.savefig(path, dpi=110)
+    plt.close(figure)
+
+
+def analytic_regular_amplitude(moment_amplitude: float, frequency: float, ship: ShipParams):
+    """|phi| = M_a |C (i omega I - A)^-1 B| of the linear model (rad)."""
+    a, b, c, _ = linear_state_space(ship)
+    response = c @ np.linalg.solve(1j * frequency * np.eye(2) - a, b)
+    return moment_amplitude * abs(response[0, 0])
+
+
+def write_animation(
+    wave_field: WaveField, result: dict, ship: ShipParams, duration: float, path: Path
+) -> None:
+    """Record a box hull rolling on wave-surface strips in Meshcat; write StaticHtml.
+
+    Display frame: Drake's z up (x forward, y port, z up) from NED (x forward, y starboard,
+    z down): y_display = -y, z_display = -z; a roll phi about x keeps its sign.
+    """
+    meshcat = StartMeshcat()
+    meshcat.Delete()
+    meshcat.SetObject("/hull/box", Box(ship.length, ship.breadth, HULL_DEPTH), HULL_RGBA)
+    # box centre relative to G (display z up): keel is KG below G
+    meshcat.SetTransform(
+        "/hull/box",
+        RigidTransform([0.0, 0.0, HULL_DEPTH / 2.0 - ship.vertical_center_of_gravity]),
+    )
+    strip_width = 2.0 * WATER_HALF_WIDTH / NUM_WATER_STRIPS
+    strip_y = np.linspace(
+        -WATER_HALF_WIDTH + strip_width / 2, WATER_HALF_WIDTH - strip_width / 2, NUM_WATER_STRIPS
+    )
+    for index in range(NUM_WATER_STRIPS):
+        meshcat.SetObject(f"/water/strip_{index}", Box(WATER_LENGTH, strip_width, 0.5), WATER_RGBA)
+    frames_per_second = 10.0
+    frame_times = np.arange(0.0, duration, 1.0 / frames_per_second)
+    roll = np.interp(frame_times, result["time"], result["roll_nonlinear"])
+    height_of_g = ship.vertical_center_of_gravity - ship.draft  # above the calm waterline (m)
+    # elevation of each strip: body y (starboard) = -display y
+    elevations = np.stack([wave_field.elevation(frame_times, 0.0, -y) for y in strip_y], axis=1)
+    meshcat.StartRecording(frames_per_second, set_visualizations_while_recording=False)
+    for frame, time in enumerate(frame_times):
+        meshcat.SetTransform(
+            "/hull",
+            RigidTransform(RotationMatrix.MakeXRotation(roll[frame]), [0.0, 0.0, height_of_g]),
+            time_in_recording=float(time),
+        )
+        for index, y in enumerate(strip_y):
+            meshcat.SetTransform(
+                f"/water/strip_{index}",
+                RigidTransform([0.0, y, elevations[frame, index] - 0.25]),
+                time_in_recording=float(time),
+            )
+    meshcat.StopRecording()
+    meshcat.PublishRecording()
+    path.write_text(meshcat.StaticHtml(), encoding="utf-8")
+
+
+def run(duration: float, output_dir: Path, seed: int, animate: bool = True) -> dict:
+    """Simulate both seas, write the plots, summary and animation into ``output_dir``."""
+    ship = ShipParams()
+    coefficients = roll_coefficients(ship)
+    regular_params = RegularWaveParams()
+    regular_field = WaveField.regular(regular_params)
+    jonswap_params = IrregularSeaParams(seed=seed)
+    jonswap_field = WaveField.irregular(jonswap_params)
+    regular = simulate_sea(regular_field, ship, duration)
+    jonswap = simulate_sea(jonswap_field, ship, duration)
+
+    moment_amplitude = float(np.max(np.abs(regular["roll_moment"])))
+    frequency = regular_params.frequency()
+    # steady amplitude over the last two wave periods (after the transient, if long enough)
+    tail = regular["time"] >= max(0.0, duration - 2.0 * regular_params.period())
+    summary = {
+        "roll_natural_period_s": coefficients.natural_period,
+        "added_roll_inertia_kg_m2": coefficients.added_inertia,
+        "roll_damping_ratio": coefficients.damping_ratio,
+        "regular_wave": {
+            "frequency_rad_s": frequency,
+            "roll_moment_amplitude_N_m": moment_amplitude,
+            "analytic_steady_roll_amplitude_deg": math.degrees(
+                analytic_regular_amplitude(moment_amplitude, frequency, ship)
+            ),
+            "simulated_roll_amplitude_last_two_periods_deg": {
+                variant: math.degrees(float(np.max(np.abs(regular[f"roll_{variant}"][tail]))))
+                for variant in ("linear", "nonlinear")
+            },
+        },
+        "jonswap": {
+            "significant_height_m": jonswap_params.spectrum.significant_height,
+            "peak_period_s": jonswap_params.spectrum.peak_period,
+            "peak_enhancement": jonswap_params.spectrum.peak_enhancement,
+            "seed": seed,
+            "elevation_std_m": float(np.std(jonswap["elevation"])),
+            "roll_std_deg": {
+                variant: math.degrees(float(np.std(jonswap[f"roll_{variant}"])))
+                for variant in ("linear", "nonlinear")
+            },
+            "roll_max_deg": {
+                variant: math.degrees(float(np.max(np.abs(jonswap[f"roll_{variant}"]))))
+                for variant in ("linear", "nonlinear")
+            },
+        },
+        "duration_s": duration,
+    }
+
+    output_dir = Path(output_dir)
+    output_dir.parent.mkdir(parents=True, exist_ok=True)
+    staging = Path(tempfile.mkdtemp(prefix=f".{output_dir.name}.", dir=output_dir.parent))
+    try:
+        plot_sea(
+            regular,
+            "Regular wave, H 5.5 m, 288 m (thesis Table 1), beam sea",
+            staging / "regular_wave.png",
+        )
+        plot_sea(
+            jonswap,
+            f"JONSWAP Hs {jonswap_params.spectrum.significant_height} m, "
+            f"Tp {jonswap_params.spectrum.peak_period} s, beam sea",
+            staging / "jonswap.png",
+        )
+        if animate:
+            write_animation(
+                regular_field, regular, ship, min(duration, 60.0), staging / "animation.html"
+            )
+        (staging / "summary.json").write_text(json.dumps(summary, indent=2), encoding="utf-8")
+        staging.chmod(0o755)
+        if output_dir.exists():
+            shutil.rmtree(output_dir)
+        staging.rename(output_dir)
+    except BaseException:
+        shutil.rmtree(staging, ignore_errors=True)
+        raise
+    return summary
+
+
+def main(argv: list[str] | None = None) -> dict:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--duration", type=float, default=600.0, help="simulated time (s)")
+    parser.add_argument(
+        "--output-dir", type=Path, default=Path("output/ship_roll_waves"), help="results"
+    )
+    parser.add_argument("--seed", type=int, default=0, help="JONSWAP phase seed")
+    parser.add_argument("--no-animation", action="store_true", help="skip the Meshcat HTML")
+    args = parser.parse_args(argv)
+    if not args.duration > 0.0:
+        parser.error(f"--duration must be positive (s), got {args.duration}")
+    summary = run(args.duration, args.output_dir, args.seed, animate=not args.no_animation)
+    print(json.dumps(summary, indent=2))
+    return summary
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,43 @@
+"""Runs diagrams/ship_roll_waves.py short and checks its results against the analytic model."""
+
+import importlib.util
+import json
+import math
+from pathlib import Path
+
+import pytest
+
+SCRIPT = Path(__file__).resolve().parents[1] / "diagrams" / "ship_roll_waves.py"
+
+
+def load_script():
+    spec = importlib.util.spec_from_file_location("ship_roll_waves", SCRIPT)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_short_run_writes_plots_summary_and_animation(tmp_path):
+    output = tmp_path / "ship_roll_waves"
+    summary = load_script().main(["--duration", "15", "--output-dir", str(output)])
+    for name in ("regular_wave.png", "jonswap.png", "summary.json", "animation.html"):
+        assert (output / name).stat().st_size > 0, name
+    html = (output / "animation.html").read_text(encoding="utf-8")
+    assert "<html" in html.lower() and "animation" in html.lower()
+    assert json.loads((output / "summary.json").read_text()) == summary
+    # the roll period is the model's, 2 pi sqrt((I + J) / (m g GM))
+    assert summary["roll_natural_period_s"] == pytest.approx(10.416, abs=1e-3)
+    regular = summary["regular_wave"]
+    assert regular["frequency_rad_s"] == pytest.approx(0.4626, abs=5e-5)
+    # 15 s is inside the transient: the response is bounded by twice the steady amplitude
+    steady = regular["analytic_steady_roll_amplitude_deg"]
+    assert 0.0 < regular["simulated_roll_amplitude_last_two_periods_deg"]["linear"] < 2 * steady
+    assert math.isfinite(summary["jonswap"]["roll_std_deg"]["nonlinear"])
+    # no staging directory is left behind
+    assert [p.name for p in tmp_path.iterdir()] == ["ship_roll_waves"]
+
+
+def test_rejects_non_positive_duration(tmp_path):
+    with pytest.raises(SystemExit):
+        load_script().main(["--duration", "0", "--output-dir", str(tmp_path / "x")])
+    assert not (tmp_path / "x").exists()
