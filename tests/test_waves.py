@@ -9,7 +9,14 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput
 
 from tow_drake.params import load_params
-from tow_drake.ship_roll import ShipParams, ShipRoll, linear_state_space, roll_coefficients
+from tow_drake.ship_roll import (
+    ShipHeaveRollPitch,
+    ShipParams,
+    ShipRoll,
+    heave_roll_pitch_state_space,
+    linear_state_space,
+    roll_coefficients,
+)
 from tow_drake.waves import (
     FREQUENCY_SPACINGS,
     IrregularSeaParams,
@@ -49,12 +56,16 @@ def test_dispersion_round_trip(period):
     assert wave.wavelength == pytest.approx(1.5613 * period**2, rel=1e-4)
 
 
-@pytest.mark.parametrize("gamma", [1.0, 2.0, 3.3, 5.0], ids=["PM", "2", "3.3", "5"])
-def test_jonswap_variance_and_peak(gamma):
+@pytest.mark.parametrize(
+    ("gamma", "variance_tolerance"),
+    [(1.0, 0.01), (2.0, 0.01), (3.3, 0.01), (5.0, 0.01), (7.0, 0.02)],
+    ids=["PM", "2", "3.3", "5", "7_DNV_normalisation_limit"],
+)
+def test_jonswap_variance_and_peak(gamma, variance_tolerance):
     params = JonswapParams(significant_height=4.0, peak_period=10.0, peak_enhancement=gamma)
     m0 = spectral_moment(params)
-    assert m0 == pytest.approx(4.0**2 / 16.0, rel=0.01)
-    assert 4.0 * math.sqrt(m0) == pytest.approx(4.0, rel=0.005)
+    assert m0 == pytest.approx(4.0**2 / 16.0, rel=variance_tolerance)
+    assert 4.0 * math.sqrt(m0) == pytest.approx(4.0, rel=variance_tolerance / 2)
     omega = np.linspace(0.3, 1.5, 120_001)
     peak = omega[np.argmax(jonswap_spectrum(omega, params))]
     assert peak == pytest.approx(params.peak_frequency, abs=2e-5)
@@ -246,3 +257,32 @@ def test_yaml_loading():
 def test_bad_input_raises(schema, kwargs, name):
     with pytest.raises(ValueError, match=name):
         schema(**kwargs)
+
+
+def test_oblique_wave_keeps_heave_roll_pitch_on_analytic_steady_orbit():
+    # start on the steady periodic orbit X = (i omega - A)^-1 B P of the linear model; a
+    # correct model and load source stay on it: x(t) = Re(X exp(i omega t))
+    wave = RegularWaveParams(height=4.0, wavelength=200.0, direction=3 * math.pi / 4)
+    omega = wave.frequency()
+    loads = WaveLoads(WaveField.regular(wave))
+    phasor = wave.amplitude * (loads.cos_coefficients[:, 0] - 1j * loads.sin_coefficients[:, 0])
+    phasor = phasor * np.exp(1j * wave.phase)
+    assert np.all(np.abs(phasor) > 0.0)  # oblique sea: all three loads act
+    a, b, c, _ = heave_roll_pitch_state_space()
+    steady = np.linalg.solve(1j * omega * np.eye(6) - a, b @ phasor)
+    builder = DiagramBuilder()
+    source = builder.AddSystem(WaveLoadSource(WaveField.regular(wave)))
+    ship = builder.AddSystem(ShipHeaveRollPitch())
+    builder.Connect(source.GetOutputPort("wave_loads"), ship.GetInputPort("wave_loads"))
+    logger = LogVectorOutput(ship.GetOutputPort("motion"), builder, 0.25)
+    simulator = Simulator(builder.Build())
+    simulator.get_mutable_context().SetContinuousState(steady.real)
+    simulator.get_mutable_integrator().set_target_accuracy(1e-9)
+    simulator.AdvanceTo(2 * 2 * math.pi / omega)
+    log = logger.FindLog(simulator.get_context())
+    expected = (c @ np.outer(steady, np.exp(1j * omega * log.sample_times()))).real
+    amplitude = np.abs(c @ steady)
+    # heave (m), roll (rad), pitch (rad): error below 1e-5 of each amplitude
+    for channel in range(3):
+        error = np.max(np.abs(log.data()[channel] - expected[channel]))
+        assert error < 1e-5 * amplitude[channel], channel

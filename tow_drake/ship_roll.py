@@ -399,9 +399,9 @@ def ShipRoll_(T):
     """Template of :class:`ShipRoll` over the scalar type T (float, AutoDiffXd, Expression)."""
 
     class Impl(LeafSystem_[T]):
-        """One-degree-of-freedom roll of a ship at zero speed.
+        """Roll of a ship at zero speed: (I + J) phi'' + N(phi') + m g GZ(phi) = F.
 
-        (I + J) phi'' + N1 phi' [+ N2 |phi'| phi'] + m g GZ(phi) = F,
+        N = N1 phi' (linear) or N1 phi' + N2 |phi'| phi' (nonlinear);
         GZ = GM phi (linear) or GM phi (1 - (phi / phi_v)^2) (nonlinear).
 
         .. pydrake_system::
@@ -602,10 +602,10 @@ def ShipHeaveRollPitch_(T):
     """Template of :class:`ShipHeaveRollPitch` over the scalar type T."""
 
     class Impl(LeafSystem_[T]):
-        """Linear, decoupled heave-roll-pitch of a ship at zero speed.
+        """Heave-roll-pitch of a ship at zero speed: M eta'' + D eta' + K eta = tau.
 
-        M eta'' + D eta' + K eta = tau, eta = [z, phi, theta], tau = wave_loads,
-        with diagonal M, D, K from :func:`heave_roll_pitch_coefficients`.
+        eta = [z, phi, theta], tau = wave_loads; M, D, K diagonal (linear, decoupled), from
+        :func:`heave_roll_pitch_coefficients`.
 
         .. pydrake_system::
 

@@ -291,8 +291,9 @@ def spectral_moment(
 ) -> float:
     """m_n = int omega^n S(omega) d omega over ``band`` (rad/s; default (0, inf)).
 
-    Integrated with ``scipy.integrate.quad`` split at the peak. m0 is close to Hs^2 / 16
-    (within 0.5 % for gamma in [1, 7] with DNV's normalisation).
+    Integrated with ``scipy.integrate.quad`` split at the peak. With DNV's approximate
+    normalisation A_gamma, m0 differs from Hs^2 / 16 by at most 0.33 % for gamma in [1, 5.5],
+    0.69 % at gamma = 6 and 1.75 % at gamma = 7.
     """
     from scipy.integrate import quad
 
