@@ -107,7 +107,7 @@ def test_damped_decay_logarithmic_decrement_gives_damping_ratio(coefficients):
     decrement = math.log(peaks[0] / peaks[-1]) / (len(peaks) - 1)
     measured_ratio = decrement / math.sqrt(4 * math.pi**2 + decrement**2)
     assert len(peaks) >= 5
-    assert measured_ratio == pytest.approx(0.05, rel=0.01)
+    assert measured_ratio == pytest.approx(0.05, rel=1e-3)  # measured: 2e-7
 
 
 @pytest.mark.parametrize(
@@ -132,7 +132,7 @@ def test_steady_response_amplitude_matches_frequency_response(coefficients, freq
     )
     steady = angles[times > settle]
     measured = 0.5 * (peak_values(steady).mean() + peak_values(-steady).mean())
-    assert measured == pytest.approx(expected, rel=2e-3)
+    assert measured == pytest.approx(expected, rel=5e-4)  # measured: 1e-5 to 8e-5
 
 
 def test_nonlinear_reduces_to_linear_at_small_angles(coefficients):
@@ -175,6 +175,20 @@ def test_linearize_at_upright_equals_linear_state_space(variant):
     np.testing.assert_allclose(linearized.B(), b, rtol=1e-12, atol=0.0)
     np.testing.assert_allclose(linearized.C(), c, atol=1e-15)
     np.testing.assert_allclose(linearized.D(), d, atol=1e-15)
+
+
+def test_linearize_nonlinear_at_heeled_equilibrium():
+    # a constant moment holds the ship at phi0; there dC/dphi = m g GM (1 - 3 (phi0/phi_v)^2)
+    roll = ShipRoll(ShipParams(), "nonlinear")
+    c = roll.coefficients
+    heel = math.radians(25.0)
+    context = roll.CreateDefaultContext()
+    roll.set_initial_state(context, heel)
+    roll.GetInputPort("roll_moment").FixValue(context, [roll.restoring_moment(heel)])
+    linearized = Linearize(roll, context, equilibrium_check_tolerance=1e-6)
+    stiffness = c.restoring * (1.0 - 3.0 * (heel / c.vanishing_angle) ** 2)
+    assert linearized.A()[1, 0] == pytest.approx(-stiffness / c.total_inertia, rel=1e-12)
+    assert linearized.A()[1, 1] == pytest.approx(-c.linear_damping / c.total_inertia, rel=1e-12)
 
 
 def test_no_direct_feedthrough():
