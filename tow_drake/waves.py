@@ -8,9 +8,10 @@ The free surface (elevation positive *up*, i.e. -z in NED) is a sum of component
 
 with deep-water dispersion omega^2 = g k, so the phase speed is c = omega / k = g / omega.
 (x, y) are horizontal coordinates in the ship's body axes (x forward, y starboard) with the
-origin at the ship's centre; mu is the direction the waves travel in, from x toward y:
-mu = 0 following sea, mu = pi/2 beam sea from port (travelling to starboard), mu = pi head
-sea (Fossen's encounter angle beta). The thesis writes its wave as A sin(k x - omega t):
+origin at the ship's centre (the ship is at rest: for heading north these are world NED x
+and y); mu is the direction the waves travel in, from x toward y: mu = 0 following sea,
+mu = pi/2 beam sea from port (travelling to starboard), mu = pi head sea (Fossen's
+encounter angle beta). The thesis writes its wave as A sin(k x - omega t):
 that is one component with mu = 0 in its own x and eps = pi/2.
 
 - Regular wave: one component. The thesis's Table 1: height 5.5 m, length 288 m,
@@ -68,6 +69,7 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
+from numpy.typing import ArrayLike
 from pydrake.systems.framework import BasicVector, LeafSystem
 
 from tow_drake._validation import require_finite, require_in_range, require_positive
@@ -93,12 +95,12 @@ FREQUENCY_SPACINGS = ("equal_area", "equal_spacing")
 BEAM_SEA_FROM_PORT = math.pi / 2.0  # waves travelling toward starboard (rad)
 
 
-def deep_water_wavenumber(frequency, gravity: float = GRAVITY):
+def deep_water_wavenumber(frequency: ArrayLike, gravity: float = GRAVITY) -> np.ndarray:
     """k = omega^2 / g (rad/m) for ``frequency`` omega (rad/s), scalar or array."""
     return np.asarray(frequency, dtype=float) ** 2 / gravity
 
 
-def deep_water_frequency(wavenumber, gravity: float = GRAVITY):
+def deep_water_frequency(wavenumber: ArrayLike, gravity: float = GRAVITY) -> np.ndarray:
     """omega = sqrt(g k) (rad/s) for ``wavenumber`` k (rad/m), scalar or array."""
     return np.sqrt(gravity * np.asarray(wavenumber, dtype=float))
 
@@ -154,7 +156,9 @@ class RegularWaveParams:
         return self.frequency(gravity) / self.wavenumber
 
     @classmethod
-    def from_period(cls, height: float, period: float, gravity: float = GRAVITY, **kwargs):
+    def from_period(
+        cls, height: float, period: float, gravity: float = GRAVITY, **kwargs
+    ) -> "RegularWaveParams":
         """A wave of ``height`` (m) and ``period`` (s), lambda = g T^2 / (2 pi)."""
         period = require_positive("period", period, "s")
         return cls(height=height, wavelength=gravity * period**2 / (2.0 * math.pi), **kwargs)
@@ -257,7 +261,7 @@ class IrregularSeaParams:
         self.seed = int(self.seed)
 
 
-def jonswap_spectrum(frequency, params: JonswapParams):
+def jonswap_spectrum(frequency: ArrayLike, params: JonswapParams) -> np.ndarray | float:
     """One-sided JONSWAP spectral density S(omega) (m^2 s / rad), DNV-RP-C205 3.5.5.
 
     Parameters
@@ -403,7 +407,7 @@ class WaveField:
         """sum a_i^2 / 2 (m^2), the variance of the synthesised elevation."""
         return float(0.5 * np.sum(self.amplitudes**2))
 
-    def elevation(self, time, x: float = 0.0, y: float = 0.0) -> np.ndarray:
+    def elevation(self, time: ArrayLike, x: float = 0.0, y: float = 0.0) -> np.ndarray:
         """zeta(x, y, t) (m, positive up) at body-axis point (x, y) (m).
 
         Parameters
@@ -509,7 +513,7 @@ class WaveLoads:
         self._cos_weights = self.cos_coefficients * wave_field.amplitudes
         self._sin_weights = self.sin_coefficients * wave_field.amplitudes
 
-    def loads(self, time) -> np.ndarray:
+    def loads(self, time: ArrayLike) -> np.ndarray:
         """[heave force (N, +down), roll moment (N m), pitch moment (N m, +bow up)].
 
         Parameters
@@ -524,11 +528,11 @@ class WaveLoads:
         argument = np.multiply.outer(t, self.wave_field.frequencies) + self.wave_field.phases
         return np.cos(argument) @ self._cos_weights.T + np.sin(argument) @ self._sin_weights.T
 
-    def roll_moment(self, time) -> np.ndarray:
+    def roll_moment(self, time: ArrayLike) -> np.ndarray:
         """Roll moment (N m) at ``time`` (s), shape of ``time``."""
         return self.loads(time)[..., 1]
 
-    def elevation(self, time) -> np.ndarray:
+    def elevation(self, time: ArrayLike) -> np.ndarray:
         """Elevation at the ship's centre (m, positive up)."""
         return self.wave_field.elevation(time)
 
