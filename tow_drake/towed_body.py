@@ -1,0 +1,236 @@
+"""A towed point body: a clump weight or a depressor at the end of a tow cable.
+
+The body translates only (3 DOF); its orientation is ignored. It is what towing studies and
+two-part tows hang at a cable's end, and what case 5 of the cable's reference cases uses.
+
+Symbols (inside the quoted formulas only)
+-----------------------------------------
+=========  ==================================================================
+m          body mass (kg)
+m_a        added mass, taken isotropic (kg)
+V          displaced volume (m^3)
+rho        water density (kg/m^3)
+g          gravitational acceleration (m/s^2)
+CdA        drag coefficient times reference area (m^2)
+p, v       body position and velocity, world NED (m, m/s)
+u_c        current velocity, world NED (m/s)
+F_c        force applied by the cable on the body, world NED (N)
+=========  ==================================================================
+
+The equation of motion is ``(m + m_a) dv/dt = (m - rho V) g e_z
+- 0.5 rho CdA |v - u_c| (v - u_c) + F_c``, with ``e_z`` the NED down axis. The added mass is
+isotropic and acts on the acceleration relative to the (uniform, steady) current, so the
+current's own Froude-Krylov force is zero.
+"""
+
+# Drake's yaml loader resolves dataclass field types at run time: this module must not use
+# `from __future__ import annotations`.
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from pydrake.systems.framework import BasicVector, LeafSystem_
+from pydrake.systems.scalar_conversion import TemplateSystem
+
+from tow_drake._validation import require_non_negative, require_positive
+from tow_drake.params import WaterParams
+
+__all__ = ["TowedBody", "TowedBodyParams"]
+
+
+@dataclass
+class TowedBodyParams:
+    """A towed point body (clump weight, depressor).
+
+    Attributes
+    ----------
+    mass : float
+        Dry mass m (kg). Default 500.
+    added_mass : float
+        Isotropic added mass m_a (kg). Default 100.
+    displaced_volume : float
+        Displaced volume V (m^3): buoyancy rho g V. Default 0.2 m^3, which with the
+        defaults gives a wet weight of 2893.95 N in sea water.
+    drag_area : float
+        Reference area A of the drag (m^2). Default 0.3.
+    drag_coefficient : float
+        Drag coefficient Cd on ``drag_area`` (-); drag is 0.5 rho Cd A |u| u on the
+        velocity u relative to the water. Default 1.0.
+
+    The defaults are close to case 5's end body; :meth:`reference_end_body` gives it
+    exactly.
+    """
+
+    mass: float = 500.0
+    added_mass: float = 100.0
+    displaced_volume: float = 0.2
+    drag_area: float = 0.3
+    drag_coefficient: float = 1.0
+
+    def __post_init__(self) -> None:
+        self.mass = require_positive("TowedBodyParams.mass", self.mass, "kg")
+        self.added_mass = require_non_negative("TowedBodyParams.added_mass", self.added_mass, "kg")
+        self.displaced_volume = require_non_negative(
+            "TowedBodyParams.displaced_volume", self.displaced_volume, "m^3"
+        )
+        self.drag_area = require_non_negative("TowedBodyParams.drag_area", self.drag_area, "m^2")
+        self.drag_coefficient = require_non_negative(
+            "TowedBodyParams.drag_coefficient", self.drag_coefficient
+        )
+
+    @classmethod
+    def reference_end_body(cls, water: WaterParams | None = None) -> "TowedBodyParams":
+        """Case 5's end body: wet weight 2894 N, drag 153.75 N at 1 m/s, 600 kg with added mass.
+
+        Mass 500 kg plus 100 kg added mass, CdA = 0.3 m^2 (0.5 * 1025 * 0.3 * 1^2 =
+        153.75 N), and the displaced volume chosen so that the wet weight in ``water``
+        (default sea water) is exactly 2894 N.
+        """
+        water = WaterParams() if water is None else water
+        mass = 500.0
+        wet_weight = 2894.0  # (N), issue 3 case 5
+        volume = (mass * water.gravity - wet_weight) / (water.density * water.gravity)
+        return cls(
+            mass=mass,
+            added_mass=100.0,
+            displaced_volume=volume,
+            drag_area=0.3,
+            drag_coefficient=1.0,
+        )
+
+    @property
+    def total_mass(self) -> float:
+        """Mass plus added mass, m + m_a (kg)."""
+        return self.mass + self.added_mass
+
+    def wet_weight(self, water: WaterParams) -> float:
+        """Weight less buoyancy (m - rho V) g (N), positive when the body sinks."""
+        return (self.mass - water.density * self.displaced_volume) * water.gravity
+
+    def drag_factor(self, water: WaterParams) -> float:
+        """The factor 0.5 rho Cd A of the quadratic drag (kg/m)."""
+        return 0.5 * water.density * self.drag_coefficient * self.drag_area
+
+    def hydrostatic_and_drag_force(
+        self, velocity: np.ndarray, current: np.ndarray, water: WaterParams
+    ) -> np.ndarray:
+        """Wet weight plus drag, world NED (N), shape (3,).
+
+        Parameters
+        ----------
+        velocity, current : ndarray, shape (3,)
+            Body velocity and current velocity, world NED (m/s).
+        water : WaterParams
+            The water (density, gravity).
+        """
+        relative = np.asarray(velocity) - np.asarray(current)
+        speed = np.sqrt(relative @ relative)
+        force = -self.drag_factor(water) * speed * relative
+        force[2] = force[2] + self.wet_weight(water)
+        return force
+
+
+@TemplateSystem.define("TowedBody_")
+def TowedBody_(T):
+    class Impl(LeafSystem_[T]):
+        """A towed point body pulled by a cable.
+
+        ``(m + m_a) dv/dt = (m - rho V) g e_z - 0.5 rho Cd A |v - u_c| (v - u_c) + F_c``,
+        ``dp/dt = v`` (symbols in the module docstring). Continuous state
+        ``[p (3), v (3)]``, second order.
+
+        .. pydrake_system::
+
+            name: TowedBody
+            input_ports:
+            - cable_force
+            output_ports:
+            - kinematics
+            - state
+
+        ``cable_force`` (3, N, world NED) is the force the cable applies to the body — an
+        ``AncfCable``'s ``end_a_force`` or ``end_b_force``. ``kinematics`` (6) is the
+        attachment point's ``[position (m), velocity (m/s)]``, world NED, to connect to the
+        cable's ``end_a_kinematics`` or ``end_b_kinematics``; it comes from the state only
+        (no direct feedthrough), so a cable-body loop is no algebraic loop. ``state`` is the
+        same vector (named for loggers). The current is ``water.current``.
+
+        Parameters
+        ----------
+        params : TowedBodyParams
+            The body.
+        water : WaterParams
+            The water (density, gravity, current).
+        """
+
+        def _construct(
+            self,
+            params: TowedBodyParams | None = None,
+            water: WaterParams | None = None,
+            converter=None,
+        ) -> None:
+            LeafSystem_[T].__init__(self, converter)
+            self.params = TowedBodyParams() if params is None else params
+            self.water = WaterParams() if water is None else water
+            self._current = np.asarray(self.water.current, dtype=float)
+            self._inverse_mass = 1.0 / self.params.total_mass
+            self._drag_factor = self.params.drag_factor(self.water)
+            self._wet_weight = self.params.wet_weight(self.water)
+            self.DeclareContinuousState(3, 3, 0)
+            self._cable_force_input = self.DeclareVectorInputPort("cable_force", 3)
+            state_ticket = {self.all_state_ticket()}
+            self._kinematics_output = self.DeclareVectorOutputPort(
+                "kinematics", 6, self._calc_state_output, prerequisites_of_calc=state_ticket
+            )
+            self._state_output = self.DeclareVectorOutputPort(
+                "state", 6, self._calc_state_output, prerequisites_of_calc=state_ticket
+            )
+
+        def _construct_copy(self, other, converter=None) -> None:
+            Impl._construct(self, other.params, other.water, converter=converter)
+
+        def _calc_state_output(self, context, output: BasicVector) -> None:
+            output.SetFromVector(context.get_continuous_state_vector().CopyToVector())
+
+        def DoCalcTimeDerivatives(self, context, derivatives) -> None:
+            state = context.get_continuous_state_vector().CopyToVector()
+            velocity = state[3:]
+            relative = velocity - self._current
+            speed = np.sqrt(relative @ relative + 1e-300)
+            force = self._cable_force_input.Eval(context) - self._drag_factor * speed * relative
+            force[2] = force[2] + self._wet_weight
+            derivatives.get_mutable_vector().SetFromVector(
+                np.concatenate([velocity, self._inverse_mass * force])
+            )
+
+        def set_state(self, context, position, velocity=(0.0, 0.0, 0.0)) -> None:
+            """Set the body's position (m) and velocity (m/s), world NED."""
+            state = np.concatenate([np.asarray(position, float), np.asarray(velocity, float)])
+            if state.shape != (6,) or not np.all(np.isfinite(state)):
+                raise ValueError(
+                    f"TowedBody position and velocity must be finite 3-vectors [m, m/s], "
+                    f"got {position!r}, {velocity!r}"
+                )
+            context.SetContinuousState(state)
+
+        def terminal_velocity(self) -> np.ndarray:
+            """Velocity relative to the current at which drag balances wet weight (m/s).
+
+            Returns
+            -------
+            ndarray, shape (3,)
+                ``sqrt(|W| / (0.5 rho Cd A))`` along the sign of the wet weight W (down
+                for a sinking body), plus the current. Infinite if there is no drag.
+            """
+            if self._drag_factor == 0.0:
+                return np.array([0.0, 0.0, math.copysign(math.inf, self._wet_weight)])
+            sink = math.copysign(
+                math.sqrt(abs(self._wet_weight) / self._drag_factor), self._wet_weight
+            )
+            return self._current + np.array([0.0, 0.0, sink])
+
+    return Impl
+
+
+TowedBody = TowedBody_[None]
+"""The float instantiation of :class:`TowedBody_` (as Drake's ``Foo = Foo_[None]``)."""
