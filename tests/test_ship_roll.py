@@ -4,7 +4,7 @@ import math
 
 import numpy as np
 import pytest
-from pydrake.systems.analysis import Simulator
+from pydrake.systems.analysis import ResetIntegratorFromFlags, Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource, Linearize, LogVectorOutput, Sine
 
@@ -45,6 +45,7 @@ def simulate_roll(
     simulator = Simulator(diagram)
     context = simulator.get_mutable_context()
     roll.set_initial_state(roll.GetMyMutableContextFromRoot(context), initial_angle)
+    ResetIntegratorFromFlags(simulator, "runge_kutta5", log_period)
     simulator.get_mutable_integrator().set_target_accuracy(accuracy)
     simulator.AdvanceTo(duration)
     log = logger.FindLog(context)
