@@ -169,6 +169,18 @@ def _gauss(num_points: int) -> tuple[np.ndarray, np.ndarray]:
     return 0.5 * (x + 1.0), 0.5 * w
 
 
+def _stabilized_rule(num_points: int, stabilization: float) -> tuple[np.ndarray, np.ndarray]:
+    """Gauss rule of ``num_points`` weighted (1 - beta), plus one with one point more
+    weighted beta (beta = ``stabilization``)."""
+    x, w = _gauss(num_points)
+    if stabilization == 0.0:
+        return x, w
+    x_more, w_more = _gauss(num_points + 1)
+    return np.concatenate([x, x_more]), np.concatenate(
+        [(1.0 - stabilization) * w, stabilization * w_more]
+    )
+
+
 def _require_count(name: str, value: object, low: int = 1) -> int:
     if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
         raise ValueError(f"{name} must be an integer >= {low} [-], got {value!r}")
@@ -292,6 +304,16 @@ def banded_to_dense(
     return dense
 
 
+def symmetric_to_general_banded(lower_form: np.ndarray) -> np.ndarray:
+    """Convert a symmetric lower banded matrix (12, N) to the general form (23, N)."""
+    bands, size = lower_form.shape
+    general = np.zeros((2 * bands - 1, size))
+    general[bands - 1 :] = lower_form
+    for k in range(1, bands):
+        general[bands - 1 - k, k:] = lower_form[k, : size - k]
+    return general
+
+
 class AncfCableModel:
     """The ANCF cable: constant matrices, generalized forces and their tangents.
 
@@ -341,8 +363,10 @@ class AncfCableModel:
         num_elements: int,
         water: WaterParams | None = None,
         *,
-        axial_gauss_points: int = 3,
-        bending_gauss_points: int = 3,
+        axial_gauss_points: int = 2,
+        axial_stabilization: float = 1e-4,
+        bending_gauss_points: int = 2,
+        load_gauss_points: int = 3,
         added_mass: str = "normal",
     ) -> None:
         if not isinstance(params, CableParams):
@@ -355,6 +379,12 @@ class AncfCableModel:
         self.added_mass_model = added_mass
         n_axial = _require_count("axial_gauss_points", axial_gauss_points)
         n_bending = _require_count("bending_gauss_points", bending_gauss_points)
+        n_load = _require_count("load_gauss_points", load_gauss_points)
+        axial_stabilization = require_finite("axial_stabilization", axial_stabilization, "-")
+        if not 0.0 <= axial_stabilization <= 1.0:
+            raise ValueError(
+                f"axial_stabilization must be in [0, 1] [-], got {axial_stabilization!r}"
+            )
 
         self.num_elements = n
         self.num_nodes = n + 1
@@ -383,39 +413,44 @@ class AncfCableModel:
         else:
             self.bending_damping = 0.0
 
-        # Quadrature: axial/load set "a", bending set "b"; weights include l.
-        xi_a, w_a = _gauss(n_axial)
+        # Quadrature sets: axial "a", bending "b", distributed loads "l"; weights include l.
+        xi_a, w_a = _stabilized_rule(n_axial, axial_stabilization)
         xi_b, w_b = _gauss(n_bending)
-        s_a, ds_a, _ = _hermite(xi_a, l)
+        xi_l, w_l = _gauss(n_load)
+        _, ds_a, _ = _hermite(xi_a, l)
         _, ds_b, dds_b = _hermite(xi_b, l)
-        self._num_axial_points = ga = n_axial
+        s_l, ds_l, _ = _hermite(xi_l, l)
+        self._num_axial_points = ga = len(xi_a)
         self._num_bending_points = gb = n_bending
+        self._num_load_points = gl = n_load
+        self._load_xi = xi_l
         self._weights_a = w_a * l  # (ga,)
         self._weights_b = w_b * l  # (gb,)
-        self._s_a, self._ds_a = s_a, ds_a
-        self._ds_b, self._dds_b = ds_b, dds_b
-        # Interpolation of q: rows [r' at a, r' at b, r'' at b]; of v: rows [r at a, r' at a].
-        self._interp_q = np.vstack([ds_a, ds_b, dds_b])  # (ga + 2 gb, 4)
-        self._interp_v = np.vstack([s_a, ds_a])  # (2 ga, 4)
+        self._weights_l = w_l * l  # (gl,)
+        # Interpolation of q: rows [r' at a, r' at b, r'' at b, r' at l];
+        # of v: rows [r at l, r' at a].
+        self._interp_q = np.vstack([ds_a, ds_b, dds_b, ds_l])  # (ga + 2 gb + gl, 4)
+        self._interp_v = np.vstack([s_l, ds_a])  # (gl + ga, 4)
+        self._slice_load = slice(ga + 2 * gb, ga + 2 * gb + gl)
         # Projection of point forces to element forces: columns match the stacked
-        # densities [axial (ga), bending wrt r' (gb), wrt r'' (gb), load (ga)].
+        # densities [axial (ga), bending wrt r' (gb), wrt r'' (gb), load (gl)].
         self._project = np.vstack(
             [
                 ds_a * self._weights_a[:, None],
                 ds_b * self._weights_b[:, None],
                 dds_b * self._weights_b[:, None],
-                s_a * self._weights_a[:, None],
+                s_l * self._weights_l[:, None],
             ]
-        ).T.copy()  # (4, 2 ga + 2 gb)
+        ).T.copy()  # (4, ga + 2 gb + gl)
 
         # Work arrays.
         self._q_buffer = np.zeros(self.num_coordinates)
         self._v_buffer = np.zeros(self.num_coordinates)
         self._q_elements = self._element_view(self._q_buffer)  # (n, 4, 3) view
         self._v_elements = self._element_view(self._v_buffer)
-        self._q_points = np.zeros((n, ga + 2 * gb, 3))
-        self._v_points = np.zeros((n, 2 * ga, 3))
-        self._densities = np.zeros((n, 2 * ga + 2 * gb, 3))
+        self._q_points = np.zeros((n, ga + 2 * gb + gl, 3))
+        self._v_points = np.zeros((n, gl + ga, 3))
+        self._densities = np.zeros((n, ga + 2 * gb + gl, 3))
         self._element_forces = np.zeros((n, 4, 3))
 
         # Index maps for banded assembly of element matrices (local (m, p) -> band row).
@@ -467,10 +502,11 @@ class AncfCableModel:
                 np.einsum("g,gk,gl->gkl", self._weights_b, dds_b, dds_b),  # bb
             ]
         ).reshape(-1, 16)
-        self._shape_pairs_load_q = np.einsum("g,gk,gl->gkl", self._weights_a, s_a, ds_a).reshape(
+        # Load pairs: rows S, columns S' (drag stiffness) or S (drag damping, added mass).
+        self._shape_pairs_load_q = np.einsum("g,gk,gl->gkl", self._weights_l, s_l, ds_l).reshape(
             -1, 16
-        )  # rows S, columns S'
-        self._shape_pairs_load_v = np.einsum("g,gk,gl->gkl", self._weights_a, s_a, s_a).reshape(
+        )
+        self._shape_pairs_load_v = np.einsum("g,gk,gl->gkl", self._weights_l, s_l, s_l).reshape(
             -1, 16
         )
         self._shape_pairs_axial = np.einsum("g,gk,gl->gkl", self._weights_a, ds_a, ds_a).reshape(
@@ -601,13 +637,13 @@ class AncfCableModel:
         t = a / a_norm[..., None]
         axial_force = self.axial_stiffness * (a_norm - 1.0)
         if with_velocity and self.axial_damping:
-            a_dot = self._v_points[:, ga:]
+            a_dot = self._v_points[:, self._num_load_points :]
             axial_force = axial_force + self.axial_damping * np.einsum("egc,egc->eg", t, a_dot)
         np.multiply(t, -axial_force[..., None], out=dens[:, :ga])
         # Bending: W = EI / 2 f, f = (A B - C^2) / A^3 with A = a.a, B = b.b, C = a.b.
         if self.bending_stiffness:
             ab_ = points[:, ga : ga + gb]
-            bb_ = points[:, ga + gb :]
+            bb_ = points[:, ga + gb : ga + 2 * gb]
             A = np.einsum("egc,egc->eg", ab_, ab_)
             B = np.einsum("egc,egc->eg", bb_, bb_)
             C = np.einsum("egc,egc->eg", ab_, bb_)
@@ -625,13 +661,16 @@ class AncfCableModel:
         else:
             dens[:, ga : ga + 2 * gb] = 0.0
         # Drag: density on r is |r'| f_d.
-        load = dens[:, ga + 2 * gb :]
+        load = dens[:, self._slice_load]
         if elastic_only or self.water.density == 0.0:
             load[...] = 0.0
             return
+        a = points[:, self._slice_load]
+        a_norm = np.sqrt(np.einsum("egc,egc->eg", a, a))
+        t = a / a_norm[..., None]
         u = self.current if current is None else np.asarray(current, dtype=float)
         if with_velocity:
-            v_rel = self._v_points[:, :ga] - u
+            v_rel = self._v_points[:, : self._num_load_points] - u
         else:
             v_rel = np.broadcast_to(-u, t.shape)
         s = np.einsum("egc,egc->eg", v_rel, t)
@@ -660,7 +699,7 @@ class AncfCableModel:
         t = a / a_norm[..., None]
         proj = eye - t[..., :, None] * t[..., None, :]
         axial_force = self.axial_stiffness * (a_norm - 1.0)
-        a_dot = self._v_points[:, ga:]
+        a_dot = self._v_points[:, self._num_load_points :]
         eps_dot = np.einsum("egc,egc->eg", t, a_dot)
         if self.axial_damping:
             axial_force = axial_force + self.axial_damping * eps_dot
@@ -676,7 +715,7 @@ class AncfCableModel:
         blocks = [h_axial]
         if self.bending_stiffness:
             ab_ = points[:, ga : ga + gb]
-            bb_ = points[:, ga + gb :]
+            bb_ = points[:, ga + gb : ga + 2 * gb]
             A = np.einsum("egc,egc->eg", ab_, ab_)[..., None, None]
             B = np.einsum("egc,egc->eg", bb_, bb_)[..., None, None]
             C = np.einsum("egc,egc->eg", ab_, bb_)[..., None, None]
@@ -709,18 +748,25 @@ class AncfCableModel:
         else:
             stiffness = self._blocks_to_elements(self._shape_pairs_axial, h_axial)
         if self.water.density != 0.0:
-            _, dfd_da = self._drag_jacobians(a_norm, t, proj, current)
+            _, dfd_da = self._drag_jacobians(*self._load_tangents(), current)
             stiffness -= self._blocks_to_elements(self._shape_pairs_load_q, dfd_da)
         return self._assemble_general(stiffness)
+
+    def _load_tangents(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """|r'|, t and P at the load points of the loaded q."""
+        a = self._q_points[:, self._slice_load]
+        a_norm = np.sqrt(np.einsum("egc,egc->eg", a, a))
+        t = a / a_norm[..., None]
+        proj = np.eye(3) - t[..., :, None] * t[..., None, :]
+        return a_norm, t, proj
 
     def _drag_jacobians(
         self, a_norm: np.ndarray, t: np.ndarray, proj: np.ndarray, current: np.ndarray | None
     ) -> tuple[np.ndarray, np.ndarray]:
         """d(density)/dv and d(density)/da of the drag density |a| f_d at load points."""
-        ga = self._num_axial_points
         eye = np.eye(3)
         u = self.current if current is None else np.asarray(current, dtype=float)
-        v_rel = self._v_points[:, :ga] - u
+        v_rel = self._v_points[:, : self._num_load_points] - u
         s = np.einsum("egc,egc->eg", v_rel, t)
         v_n = v_rel - s[..., None] * t
         v_n_norm = np.sqrt(np.einsum("egc,egc->eg", v_n, v_n))
@@ -761,10 +807,16 @@ class AncfCableModel:
             tt = t[..., :, None] * t[..., None, :]
             damping += self._blocks_to_elements(self._shape_pairs_axial, self.axial_damping * tt)
         if self.water.density != 0.0:
-            proj = np.eye(3) - t[..., :, None] * t[..., None, :]
-            dfd_dv, _ = self._drag_jacobians(a_norm, t, proj, current)
+            dfd_dv, _ = self._drag_jacobians(*self._load_tangents(), current)
             damping -= self._blocks_to_elements(self._shape_pairs_load_v, dfd_dv)
         return self._assemble_general(damping)
+
+    def tangents(
+        self, q: np.ndarray, v: np.ndarray | None = None, current: np.ndarray | None = None
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Both tangents ``(K, D)`` = (-df/dq, -df/dv), general banded form (23, N) each."""
+        v = np.zeros(self.num_coordinates) if v is None else v
+        return self.stiffness_banded(q, v, current), self.damping_banded(q, v, current)
 
     # ------------------------------------------------------------------ mass
     def mass_matrix_banded(self, q: np.ndarray | None = None) -> np.ndarray:
@@ -781,14 +833,15 @@ class AncfCableModel:
         if q is None:
             raise ValueError("mass_matrix_banded needs q with added_mass='normal'")
         self._load_inputs(q, None)
-        ga = self._num_axial_points
-        a = self._q_points[:, :ga]
-        t = a / np.sqrt(np.einsum("egc,egc->eg", a, a))[..., None]
-        proj = np.eye(3) - t[..., :, None] * t[..., None, :]
+        _, _, proj = self._load_tangents()
         added = self._blocks_to_elements(
             self._shape_pairs_load_v, self.added_mass_per_length * proj
         )
         return self.structural_mass_banded + self._assemble_symmetric(added)
+
+    def mass_matrix_general_banded(self, q: np.ndarray | None = None) -> np.ndarray:
+        """Mass matrix M(q) in the general banded form (23, N) of ``solve_banded`` (kg)."""
+        return symmetric_to_general_banded(self.mass_matrix_banded(q))
 
     def accelerations(
         self,
@@ -869,9 +922,9 @@ class AncfCableModel:
             EA eps (N), elastic part only.
         """
         self._load_inputs(q, None)
-        a = self._q_points[:, : self._num_axial_points]
+        a = self._q_points[:, self._slice_load]
         tension = self.axial_stiffness * (np.linalg.norm(a, axis=-1) - 1.0)
-        xi, _ = _gauss(self._num_axial_points)
+        xi = self._load_xi
         arc = (np.arange(self.num_elements)[:, None] + xi[None, :]) * self.element_length
         return arc.ravel(), tension.ravel()
 
@@ -924,6 +977,18 @@ class AncfCableModel:
         out[6 * e : 6 * e + 12] = np.kron(s[0], value)
         return out
 
+    def tension(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Axial tension along the cable: same as :meth:`tension_at_gauss_points`."""
+        return self.tension_at_gauss_points(q)
+
+    def elastic_energy(self, q: np.ndarray) -> float:
+        """Strain energy 1/2 int (EA eps^2 + EI kappa^2) dx (J)."""
+        return self.potential_energy(q) + float(self.gravity_force @ np.asarray(q, dtype=float))
+
+    def gravity_potential(self, q: np.ndarray) -> float:
+        """Potential of weight less buoyancy, -int w z dx = -f_g . q (J); zero at z = 0."""
+        return -float(self.gravity_force @ np.asarray(q, dtype=float))
+
     def potential_energy(self, q: np.ndarray) -> float:
         """Elastic energy plus the potential of weight less buoyancy (J)."""
         self._load_inputs(q, None)
@@ -932,7 +997,7 @@ class AncfCableModel:
         eps = np.linalg.norm(points[:, :ga], axis=-1) - 1.0
         energy = 0.5 * self.axial_stiffness * float(np.sum(eps**2 @ self._weights_a))
         if self.bending_stiffness:
-            ab_, bb_ = points[:, ga : ga + gb], points[:, ga + gb :]
+            ab_, bb_ = points[:, ga : ga + gb], points[:, ga + gb : ga + 2 * gb]
             A = np.einsum("egc,egc->eg", ab_, ab_)
             B = np.einsum("egc,egc->eg", bb_, bb_)
             C = np.einsum("egc,egc->eg", ab_, bb_)

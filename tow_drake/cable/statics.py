@@ -43,6 +43,7 @@ from tow_drake._validation import require_vector
 from tow_drake.cable.ancf import LOWER_BANDWIDTH, AncfCableModel, CableEnd, fixed_coordinate_mask
 
 MAX_STATIC_STRAIN = 0.01  # largest mean strain of a cable held at both ends (-)
+_MIN_LINE_SEARCH_STEP = 1.0 / 1024.0  # smallest damped Newton step (-)
 _MIN_CONTINUATION_STEP = 1.0 / 1024.0  # smallest step of the current ramp (-)
 
 
@@ -170,7 +171,7 @@ def solve_static(
     current: Sequence[float] | None = None,
     initial: np.ndarray | None = None,
     tolerance: float = 1e-9,
-    max_iterations: int = 40,
+    max_iterations: int = 25,
 ) -> StaticSolution:
     """Static equilibrium of a still cable held at its ends, in a uniform current.
 
@@ -203,6 +204,11 @@ def solve_static(
         ``L (1 + MAX_STATIC_STRAIN)``.
     RuntimeError
         Newton fails even at the smallest continuation step.
+
+    Notes
+    -----
+    When the held end is clamped and the other free (a cantilever), the start is straight
+    along the clamp and the end loads are ramped together with the current.
     """
     if not isinstance(model, AncfCableModel):
         raise ValueError(f"model must be an AncfCableModel, got {type(model).__name__}")
@@ -237,6 +243,7 @@ def solve_static(
             )
         if distance == 0.0 and not (end_a.kind == "clamped" or end_b.kind == "clamped"):
             raise ValueError("pinned end positions must differ [m], both are the same point")
+    ramp_end_forces = False
     if initial is not None:
         q = np.array(initial, dtype=float)
         if q.shape != (model.num_coordinates,) or not np.all(np.isfinite(q)):
@@ -274,7 +281,9 @@ def solve_static(
                     net = np.array([0.0, 0.0, 1.0])
             direction = net / np.linalg.norm(net)
             if end_held.kind == "clamped":
+                # The clamp sets the start direction: ramp the end loads with the current.
                 direction = np.asarray(end_held.tangent) * (1.0 if held_a else -1.0)
+                ramp_end_forces = True
             q = _hanging_guess(model, np.asarray(end_held.position), held_a, direction)
     q[fixed] = prescribed[fixed]
 
@@ -286,8 +295,9 @@ def solve_static(
     def residual(q_: np.ndarray, lam: float) -> np.ndarray:
         u = lam * u_full
         r = model.static_force(q_, u)
-        r[end_a_index] += _end_loads(model, end_a, u)
-        r[end_b_index] += _end_loads(model, end_b, u)
+        scale = lam if ramp_end_forces else 1.0
+        r[end_a_index] += scale * _end_loads(model, end_a, u)
+        r[end_b_index] += scale * _end_loads(model, end_b, u)
         return r
 
     drag_scale = (
@@ -303,11 +313,19 @@ def solve_static(
     force_scale = max(force_scale, 1e-6 * model.axial_stiffness)
     threshold = tolerance * force_scale
 
-    def newton(q_start: np.ndarray, lam: float) -> tuple[np.ndarray, bool, int, float]:
+    def newton(
+        q_start: np.ndarray, lam: float, damped: bool
+    ) -> tuple[np.ndarray, bool, int, float]:
+        """Newton iterations on the free coordinates.
+
+        Undamped: full steps (quadratic convergence near the solution), failing when the
+        residual grows 1e4-fold. Damped: backtracking on the residual norm.
+        """
         q_ = q_start.copy()
         r = residual(q_, lam)
         r[fixed] = 0.0
         norm = float(np.max(np.abs(r)))
+        first_norm = norm
         for iteration in range(1, max_iterations + 1):
             if norm <= threshold:
                 return q_, True, iteration - 1, norm
@@ -321,42 +339,61 @@ def solve_static(
             if not np.all(np.isfinite(step)):
                 return q_, False, iteration, norm
             step[fixed] = 0.0
-            # Limit a step to a tenth of the cable length in any position coordinate.
+            # Limit a step to a quarter of the cable length in any position coordinate.
             largest = float(np.max(np.abs(step.reshape(-1, 2, 3)[:, 0])))
-            alpha = min(1.0, 0.1 * length / largest) if largest > 0 else 1.0
+            alpha = min(1.0, 0.25 * length / largest) if largest > 0 else 1.0
+            if largest <= 1e-13 * length and norm <= 1e3 * threshold:
+                return q_, True, iteration, norm  # converged to round-off
             base = float(np.linalg.norm(r))
-            for _ in range(30):
+            while True:
                 trial = q_ + alpha * step
                 r_trial = residual(trial, lam)
                 r_trial[fixed] = 0.0
-                if (
-                    np.all(np.isfinite(r_trial))
-                    and np.linalg.norm(r_trial) <= (1.0 - 1e-4 * alpha) * base
-                ):
+                finite = bool(np.all(np.isfinite(r_trial)))
+                if not damped and finite:
+                    break
+                if finite and np.linalg.norm(r_trial) <= (1.0 - 1e-4 * alpha) * base:
                     break
                 alpha *= 0.5
-            else:
-                return q_, False, iteration, norm
+                if alpha < _MIN_LINE_SEARCH_STEP:
+                    return q_, False, iteration, norm
             q_, r = trial, r_trial
             norm = float(np.max(np.abs(r)))
+            if norm > 1e4 * first_norm:
+                return q_, False, iteration, norm
         return q_, norm <= threshold, max_iterations, norm
+
+    def solve(q_start: np.ndarray, lam: float) -> tuple[np.ndarray, bool, int, float]:
+        q_new, ok, its, norm = newton(q_start, lam, damped=False)
+        if ok:
+            return q_new, ok, its, norm
+        q_new, ok, its_damped, norm = newton(q_start, lam, damped=True)
+        return q_new, ok, its + its_damped, norm
 
     total_iterations = 0
     steps = 0
+    if not (u_full.any() or ramp_end_forces):
+        ramp_start = 1.0  # nothing to ramp
     lam = ramp_start
-    step_size = 1.0 if ramp_start == 0.0 and not u_full.any() else 0.25
-    q, ok, its, norm = newton(q, lam)
+    step_size = 0.25
+    q, ok, its, norm = solve(q, lam)
     total_iterations += its
     if not ok:
         raise RuntimeError(
             f"static Newton did not converge at the start (current scaled by {lam:.4g}): "
             f"residual {norm:.4g} N after {its} iterations"
         )
+    q_previous, lam_previous = None, lam
     while lam < 1.0:
         target = min(1.0, lam + step_size)
-        q_new, ok, its, norm = newton(q, target)
+        guess = q
+        if q_previous is not None:  # secant predictor along the continuation path
+            guess = q + (q - q_previous) * ((target - lam) / (lam - lam_previous))
+            guess[fixed] = prescribed[fixed]
+        q_new, ok, its, norm = solve(guess, target)
         total_iterations += its
         if ok:
+            q_previous, lam_previous = q, lam
             q, lam = q_new, target
             steps += 1
             if its <= 6:
@@ -365,7 +402,7 @@ def solve_static(
             step_size *= 0.5
             if step_size < _MIN_CONTINUATION_STEP:
                 raise RuntimeError(
-                    f"static Newton did not converge with the current scaled by {target:.4g} "
+                    f"static Newton did not converge with the loads scaled by {target:.4g} "
                     f"(from {lam:.4g}): residual {norm:.4g} N"
                 )
     r = residual(q, 1.0)
