@@ -2,9 +2,10 @@
 
 import numpy as np
 import pytest
+import scipy.linalg
 
 from tow_drake import CableParams, WaterParams
-from tow_drake.cable import AncfCableModel, banded_to_dense
+from tow_drake.cable import AncfCableModel, banded_to_dense, fixed_coordinate_mask
 
 FD_STEP = 1e-6  # central-difference step on coordinates (m or -)
 TANGENT_RTOL = 1e-6  # relative to the largest entry
@@ -55,3 +56,112 @@ def test_damping_matches_finite_differences(damped_model: AncfCableModel) -> Non
 def test_bad_element_count(num_elements: object) -> None:
     with pytest.raises(ValueError, match="num_elements"):
         AncfCableModel(CableParams(), num_elements)
+
+
+def test_mass_matrix_total_mass_and_definiteness() -> None:
+    params = CableParams()
+    model = AncfCableModel(params, 10, WaterParams())
+    mass = banded_to_dense(model.structural_mass_banded)
+    for axis in range(3):
+        translation = np.zeros(model.num_coordinates)
+        translation[axis::6] = 1.0  # node positions move, gradients stay
+        assert translation @ mass @ translation == pytest.approx(
+            params.mass_per_length * params.length, rel=1e-12
+        )
+    assert np.allclose(mass, mass.T)
+    assert np.linalg.eigvalsh(mass).min() > 0.0
+
+
+def test_normal_added_mass_acts_only_across_the_cable() -> None:
+    params = CableParams()
+    water = WaterParams()
+    model = AncfCableModel(params, 10, water)
+    q = model.straight_configuration([0.0, 0.0, 0.0], [200.0, 0.0, 0.0])
+    mass = banded_to_dense(model.mass_matrix_banded(q))
+    along = np.zeros(model.num_coordinates)
+    along[0::6] = 1.0
+    across = np.zeros(model.num_coordinates)
+    across[2::6] = 1.0
+    total = params.length
+    assert along @ mass @ along == pytest.approx(params.mass_per_length * total, rel=1e-12)
+    assert across @ mass @ across == pytest.approx(
+        (params.mass_per_length + params.added_mass_per_length(water)) * total, rel=1e-12
+    )
+
+
+def test_terminal_sinking_velocity() -> None:
+    """Case 6: a horizontal cable sinking at sqrt(2 w / (rho d Cn)) feels no net force."""
+    params = CableParams()
+    water = WaterParams()
+    model = AncfCableModel(params, 8, water)
+    w = params.wet_weight_per_length(water)
+    terminal = np.sqrt(2.0 * w / (water.density * params.diameter * params.normal_drag_coefficient))
+    q = model.straight_configuration([0.0, 0.0, 50.0], [200.0, 0.0, 50.0])
+    v = np.zeros(model.num_coordinates)
+    v[2::6] = terminal  # every node sinks (NED +z) at the terminal speed
+    force = model.generalized_force(q, v)
+    weight = float(np.sum(model.gravity_force[2::6]))
+    assert weight == pytest.approx(w * params.length, rel=1e-12)
+    assert np.max(np.abs(force)) <= 1e-9 * weight
+    # Slower: net downward force; faster: net upward.
+    assert np.sum(model.generalized_force(q, 0.9 * v)[2::6]) > 0.0
+    assert np.sum(model.generalized_force(q, 1.1 * v)[2::6]) < 0.0
+
+
+def test_point_force_vector_and_positions() -> None:
+    model = AncfCableModel(CableParams(length=10.0), 5, WaterParams())
+    q = model.straight_configuration([0.0, 0.0, 0.0], [0.0, 8.0, 6.0])
+    assert np.allclose(model.node_positions(q)[-1], [0.0, 8.0, 6.0])
+    assert np.allclose(model.positions_at(q, [5.0]), [[0.0, 4.0, 3.0]])
+    force = model.point_force_vector(3.0, [1.0, 2.0, 3.0])
+    # Virtual work of a rigid translation equals the force's.
+    translation = np.zeros(model.num_coordinates)
+    translation[0::6] = 1.0
+    assert force @ translation == pytest.approx(1.0)
+    assert np.allclose(model.point_force_vector(10.0, [1.0, 2.0, 3.0])[-6:-3], [1.0, 2.0, 3.0])
+    with pytest.raises(ValueError, match="arc_length"):
+        model.point_force_vector(11.0, [1.0, 0.0, 0.0])
+    with pytest.raises(ValueError, match="start and end"):
+        model.straight_configuration([1.0, 1.0, 1.0], [1.0, 1.0, 1.0])
+    with pytest.raises(ValueError, match="start"):
+        model.straight_configuration([np.nan, 0.0, 0.0], [1.0, 1.0, 1.0])
+
+
+STRING_FREQUENCY_RTOL = 1e-5  # the issue's 1e-3 %
+
+
+def test_taut_cable_frequencies() -> None:
+    """Case 3: 10 kN taut cable in air, pinned, no gravity, 20 elements."""
+    params = CableParams()
+    model = AncfCableModel(params, 20, WaterParams(density=0.0, gravity=0.0))
+    tension = 1.0e4  # (N)
+    strain = tension / model.axial_stiffness
+    length = params.length
+    q = model.straight_configuration([0.0, 0.0, 0.0], [length * (1 + strain), 0.0, 0.0])
+    stiffness = banded_to_dense(model.stiffness_banded(q), 11, 11)
+    mass = banded_to_dense(model.structural_mass_banded)
+    free = ~fixed_coordinate_mask(20, "pinned", "pinned")
+    eigenvalues = scipy.linalg.eigh(
+        stiffness[np.ix_(free, free)], mass[np.ix_(free, free)], eigvals_only=True
+    )
+    frequencies = np.sqrt(eigenvalues) / (2 * np.pi)
+    mu, ei = model.mass_per_length, model.bending_stiffness
+    modes = np.arange(1, 6)
+    # Taut string with bending correction; the string is stretched by `strain`, which
+    # lowers every transverse frequency by 1 / sqrt(1 + strain) (0.054 %) against the
+    # unstretched formula the issue quotes (0.190829 Hz ...).
+    issue = (
+        modes
+        / (2 * length)
+        * np.sqrt(tension / mu)
+        * np.sqrt(1 + modes**2 * np.pi**2 * ei / (tension * length**2))
+    )
+    assert issue[:3] == pytest.approx([0.190829, 0.381672, 0.572542], abs=1e-6)
+    expected = issue / np.sqrt(1 + strain)
+    transverse = frequencies[0:10:2]  # each transverse mode appears in two planes
+    assert np.allclose(frequencies[1:10:2], transverse, rtol=1e-9)
+    assert np.allclose(transverse, expected, rtol=STRING_FREQUENCY_RTOL)
+    axial_expected = 1 / (2 * length) * np.sqrt(model.axial_stiffness / mu)
+    assert axial_expected == pytest.approx(5.80119, abs=1e-5)
+    axial = frequencies[np.argmin(np.abs(frequencies - axial_expected))]
+    assert axial == pytest.approx(axial_expected, rel=1e-4)

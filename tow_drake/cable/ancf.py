@@ -169,16 +169,20 @@ def _gauss(num_points: int) -> tuple[np.ndarray, np.ndarray]:
     return 0.5 * (x + 1.0), 0.5 * w
 
 
-def _stabilized_rule(num_points: int, stabilization: float) -> tuple[np.ndarray, np.ndarray]:
-    """Gauss rule of ``num_points`` weighted (1 - beta), plus one with one point more
-    weighted beta (beta = ``stabilization``)."""
-    x, w = _gauss(num_points)
-    if stabilization == 0.0:
-        return x, w
-    x_more, w_more = _gauss(num_points + 1)
-    return np.concatenate([x, x_more]), np.concatenate(
-        [(1.0 - stabilization) * w, stabilization * w_more]
-    )
+def _strain_operator(xi: np.ndarray, weights: np.ndarray, stabilization: float) -> np.ndarray:
+    """Assumed-strain operator A = (1 - beta) Pi + beta I on strain values at Gauss points.
+
+    Pi is the projection (in the quadrature's inner product) onto polynomials of degree
+    ``len(xi) - 2``, i.e. it removes the highest Legendre component, which carries the
+    parasitic axial strain of a bent element (membrane locking). ``beta`` keeps a small
+    part of the full strain so that the removed component is not a zero-energy mode.
+    A is self-adjoint in that inner product: diag(weights) A is symmetric.
+    """
+    degree = len(xi) - 2
+    basis = np.vander(2.0 * xi - 1.0, degree + 1, increasing=True)  # (g, degree + 1)
+    weighted = basis.T * weights  # (degree + 1, g)
+    projection = basis @ np.linalg.solve(weighted @ basis, weighted)
+    return (1.0 - stabilization) * projection + stabilization * np.eye(len(xi))
 
 
 def _require_count(name: str, value: object, low: int = 1) -> int:
@@ -363,9 +367,9 @@ class AncfCableModel:
         num_elements: int,
         water: WaterParams | None = None,
         *,
-        axial_gauss_points: int = 2,
+        axial_gauss_points: int = 3,
         axial_stabilization: float = 1e-4,
-        bending_gauss_points: int = 2,
+        bending_gauss_points: int = 3,
         load_gauss_points: int = 3,
         added_mass: str = "normal",
     ) -> None:
@@ -414,10 +418,14 @@ class AncfCableModel:
             self.bending_damping = 0.0
 
         # Quadrature sets: axial "a", bending "b", distributed loads "l"; weights include l.
-        xi_a, w_a = _stabilized_rule(n_axial, axial_stabilization)
+        xi_a, w_a = _gauss(n_axial)
+        # N at the axial points = EA (A eps) (+ c_a A eps_dot); see _strain_operator.
+        self._strain_operator_T = _strain_operator(xi_a, w_a, axial_stabilization).T.copy()
+        self._axial_pair_weights = (w_a * l)[:, None] * self._strain_operator_T.T  # (ga, ga)
         xi_b, w_b = _gauss(n_bending)
         xi_l, w_l = _gauss(n_load)
         _, ds_a, _ = _hermite(xi_a, l)
+        self._ds_a = ds_a
         _, ds_b, dds_b = _hermite(xi_b, l)
         s_l, ds_l, _ = _hermite(xi_l, l)
         self._num_axial_points = ga = len(xi_a)
@@ -635,10 +643,11 @@ class AncfCableModel:
         a = points[:, :ga]
         a_norm = np.sqrt(np.einsum("egc,egc->eg", a, a))
         t = a / a_norm[..., None]
-        axial_force = self.axial_stiffness * (a_norm - 1.0)
+        axial_force = self.axial_stiffness * ((a_norm - 1.0) @ self._strain_operator_T)
         if with_velocity and self.axial_damping:
             a_dot = self._v_points[:, self._num_load_points :]
-            axial_force = axial_force + self.axial_damping * np.einsum("egc,egc->eg", t, a_dot)
+            eps_dot = np.einsum("egc,egc->eg", t, a_dot)
+            axial_force = axial_force + self.axial_damping * (eps_dot @ self._strain_operator_T)
         np.multiply(t, -axial_force[..., None], out=dens[:, :ga])
         # Bending: W = EI / 2 f, f = (A B - C^2) / A^3 with A = a.a, B = b.b, C = a.b.
         if self.bending_stiffness:
@@ -693,25 +702,27 @@ class AncfCableModel:
         ga, gb = self._num_axial_points, self._num_bending_points
         points = self._q_points
         eye = np.eye(3)
-        # Axial block: d(N t)/da = EA t t^T + (N / |a|) P + (c / |a|) t (P a_dot)^T.
+        # Axial: density w_h N_h t_h with N = EA A eps + c A eps_dot. Geometric part
+        # (N_h / |a_h|) P_h at each point; material part couples the points through A:
+        # sum_hk w_h A_hk g_h (EA g_k + c p_k)^T, g = S'^T t, p = S'^T P a_dot / |a|.
         a = points[:, :ga]
         a_norm = np.sqrt(np.einsum("egc,egc->eg", a, a))
         t = a / a_norm[..., None]
         proj = eye - t[..., :, None] * t[..., None, :]
-        axial_force = self.axial_stiffness * (a_norm - 1.0)
+        axial_force = self.axial_stiffness * ((a_norm - 1.0) @ self._strain_operator_T)
         a_dot = self._v_points[:, self._num_load_points :]
         eps_dot = np.einsum("egc,egc->eg", t, a_dot)
         if self.axial_damping:
-            axial_force = axial_force + self.axial_damping * eps_dot
-        h_axial = (
-            self.axial_stiffness * t[..., :, None] * t[..., None, :]
-            + (axial_force / a_norm)[..., None, None] * proj
-        )
+            axial_force = axial_force + self.axial_damping * (eps_dot @ self._strain_operator_T)
+        h_axial = (axial_force / a_norm)[..., None, None] * proj
+        g_vectors = (self._ds_a[None, :, :, None] * t[:, :, None, :]).reshape(-1, ga, 12)
+        right = self.axial_stiffness * g_vectors
         if self.axial_damping:
-            p_a_dot = a_dot - eps_dot[..., None] * t
-            h_axial += (self.axial_damping / a_norm)[..., None, None] * (
-                t[..., :, None] * p_a_dot[..., None, :]
-            )
+            p_a_dot = (a_dot - eps_dot[..., None] * t) / a_norm[..., None]
+            right = right + self.axial_damping * (
+                self._ds_a[None, :, :, None] * p_a_dot[:, :, None, :]
+            ).reshape(-1, ga, 12)
+        material = np.einsum("ehi,hk,ekj->eij", g_vectors, self._axial_pair_weights, right)
         blocks = [h_axial]
         if self.bending_stiffness:
             ab_ = points[:, ga : ga + gb]
@@ -747,6 +758,7 @@ class AncfCableModel:
             )
         else:
             stiffness = self._blocks_to_elements(self._shape_pairs_axial, h_axial)
+        stiffness += material
         if self.water.density != 0.0:
             _, dfd_da = self._drag_jacobians(*self._load_tangents(), current)
             stiffness -= self._blocks_to_elements(self._shape_pairs_load_q, dfd_da)
@@ -804,8 +816,12 @@ class AncfCableModel:
         n = self.num_elements
         damping = np.broadcast_to(self._bending_damping_element, (n, 12, 12)).copy()
         if self.axial_damping:
-            tt = t[..., :, None] * t[..., None, :]
-            damping += self._blocks_to_elements(self._shape_pairs_axial, self.axial_damping * tt)
+            g_vectors = (self._ds_a[None, :, :, None] * t[:, :, None, :]).reshape(
+                -1, self._num_axial_points, 12
+            )
+            damping += self.axial_damping * np.einsum(
+                "ehi,hk,ekj->eij", g_vectors, self._axial_pair_weights, g_vectors
+            )
         if self.water.density != 0.0:
             dfd_dv, _ = self._drag_jacobians(*self._load_tangents(), current)
             damping -= self._blocks_to_elements(self._shape_pairs_load_v, dfd_dv)
@@ -995,7 +1011,8 @@ class AncfCableModel:
         ga, gb = self._num_axial_points, self._num_bending_points
         points = self._q_points
         eps = np.linalg.norm(points[:, :ga], axis=-1) - 1.0
-        energy = 0.5 * self.axial_stiffness * float(np.sum(eps**2 @ self._weights_a))
+        eps_assumed = eps @ self._strain_operator_T
+        energy = 0.5 * self.axial_stiffness * float(np.sum((eps * eps_assumed) @ self._weights_a))
         if self.bending_stiffness:
             ab_, bb_ = points[:, ga : ga + gb], points[:, ga + gb : ga + 2 * gb]
             A = np.einsum("egc,egc->eg", ab_, ab_)
