@@ -1,0 +1,240 @@
+"""AncfCable as a Drake system: ports, feedthrough, ties, reactions, bad input, divergence."""
+
+import numpy as np
+import pytest
+from pydrake.systems.analysis import ResetIntegratorFromFlags, Simulator
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput
+
+from tow_drake import CableParams, WaterParams
+from tow_drake.cable.system import AncfCable, CableDivergenceError
+from tow_drake.towed_body import TowedBody, TowedBodyParams
+
+MODES = pytest.mark.parametrize("time_step", [0.0, 0.02], ids=["continuous", "discrete"])
+FORCE_BALANCE_TOLERANCE = 1e-6  # (N) on a ~700 N total weight
+CATENARY_CHORD = 150.0  # (m) issue 3 case 2 span
+
+
+def _fixed_ends(cable, context, start, end):
+    cable.GetInputPort("end_a_kinematics").FixValue(context, np.concatenate([start, np.zeros(3)]))
+    cable.GetInputPort("end_b_kinematics").FixValue(context, np.concatenate([end, np.zeros(3)]))
+
+
+@MODES
+def test_ports_and_sizes(time_step):
+    n = 6
+    cable = AncfCable(CableParams(), n, time_step=time_step)
+    for name, size in (("end_a_kinematics", 6), ("end_b_kinematics", 6), ("current", 3)):
+        assert cable.GetInputPort(name).size() == size
+    for name, size in (
+        ("end_a_force", 3),
+        ("end_b_force", 3),
+        ("node_positions", 3 * (n + 1)),
+        ("node_velocities", 3 * (n + 1)),
+        ("tension", cable.tension_arc_lengths.size),
+    ):
+        assert cable.GetOutputPort(name).size() == size
+    context = cable.CreateDefaultContext()
+    if time_step == 0.0:
+        assert context.num_continuous_states() == 2 * 6 * (n + 1)
+        assert context.num_discrete_state_groups() == 0
+    else:
+        assert context.num_continuous_states() == 0
+        assert context.num_discrete_state_groups() == 1
+
+
+def test_discrete_outputs_have_no_direct_feedthrough():
+    cable = AncfCable(CableParams(), 4, time_step=0.05, end_b=TowedBodyParams())
+    for port_in in range(cable.num_input_ports()):
+        for port_out in range(cable.num_output_ports()):
+            assert not cable.HasDirectFeedthrough(port_in, port_out)
+
+
+def test_continuous_force_depends_on_kinematics_but_body_loop_is_no_algebraic_loop():
+    cable = AncfCable(CableParams(), 4)
+    force = cable.GetOutputPort("end_b_force").get_index()
+    assert cable.HasDirectFeedthrough(cable.GetInputPort("end_b_kinematics").get_index(), force)
+    body = TowedBody()
+    assert not body.HasDirectFeedthrough(0, body.GetOutputPort("kinematics").get_index())
+    builder = DiagramBuilder()
+    builder.AddSystem(cable)
+    builder.AddSystem(body)
+    anchor = builder.AddSystem(ConstantVectorSource(np.zeros(6)))
+    builder.Connect(anchor.get_output_port(), cable.GetInputPort("end_a_kinematics"))
+    builder.Connect(body.GetOutputPort("kinematics"), cable.GetInputPort("end_b_kinematics"))
+    builder.Connect(cable.GetOutputPort("end_b_force"), body.GetInputPort("cable_force"))
+    diagram = builder.Build()  # raises on an algebraic loop
+    context = diagram.CreateDefaultContext()
+    cable.set_straight(cable.GetMyContextFromRoot(context), [0, 0, 0], [0, 0, 200.0])
+    body.set_state(body.GetMyContextFromRoot(context), [0, 0, 200.0])
+    derivatives = diagram.EvalTimeDerivatives(context).CopyToVector()
+    assert np.all(np.isfinite(derivatives))
+
+
+@MODES
+def test_set_straight_spaces_nodes_evenly(time_step):
+    cable = AncfCable(CableParams(), 5, time_step=time_step, end_a="free", end_b="free")
+    context = cable.CreateDefaultContext()
+    start, end = np.array([1.0, 2.0, 3.0]), np.array([41.0, 2.0, 153.0])
+    cable.set_straight(context, start, end)
+    nodes = cable.GetOutputPort("node_positions").Eval(context).reshape(-1, 3)
+    expected = start + np.linspace(0.0, 1.0, 6)[:, None] * (end - start)
+    np.testing.assert_allclose(nodes, expected, atol=1e-12)
+    np.testing.assert_array_equal(cable.GetOutputPort("node_velocities").Eval(context), 0.0)
+
+
+@MODES
+def test_end_forces_balance_the_weight_of_a_hanging_catenary(time_step):
+    """Global equilibrium: the forces on the two pins sum to the cable's wet weight.
+
+    The reactions come from the ties (the residual of the equations of motion at the pinned
+    coordinates), so this holds to round-off, while the tension read from the end
+    elements' strain is only as accurate as the discretisation.
+    """
+    params = CableParams(bending_stiffness=0.97097)
+    water = WaterParams()
+    cable = AncfCable(params, 20, water, time_step=time_step)
+    context = cable.CreateDefaultContext()
+    _fixed_ends(cable, context, np.zeros(3), np.array([CATENARY_CHORD, 0.0, 0.0]))
+    cable.solve_static(context)
+    if time_step > 0.0:
+        simulator = Simulator(cable, context)
+        simulator.AdvanceTo(0.2)  # a few steps at rest: the state stays at equilibrium
+    force_a = cable.GetOutputPort("end_a_force").Eval(context)
+    force_b = cable.GetOutputPort("end_b_force").Eval(context)
+    wet_weight = params.wet_weight_per_length(water) * params.length
+    np.testing.assert_allclose(force_a + force_b, [0.0, 0.0, wet_weight], atol=1e-3)
+    # The horizontal reactions pull the pins toward each other (H = 197.674 N, case 2).
+    assert force_a[0] == pytest.approx(197.674, rel=1e-4)
+    assert force_b[0] == pytest.approx(-197.674, rel=1e-4)
+
+
+def test_current_input_overrides_water_current():
+    """The optional ``current`` input, when fixed, replaces WaterParams.current."""
+    params = CableParams()
+    flowing = AncfCable(params, 4, WaterParams(current=[0.5, 0.0, 0.0]), end_b="free")
+    still = AncfCable(params, 4, WaterParams(), end_b="free")
+    results = []
+    for cable, fixed in ((flowing, None), (still, [0.5, 0.0, 0.0])):
+        context = cable.CreateDefaultContext()
+        cable.GetInputPort("end_a_kinematics").FixValue(context, np.zeros(6))
+        if fixed is not None:
+            cable.GetInputPort("current").FixValue(context, fixed)
+        cable.set_straight(context, [0, 0, 0], [0, 0, 200.0])
+        results.append(cable.EvalTimeDerivatives(context).CopyToVector())
+    np.testing.assert_allclose(results[0], results[1], rtol=0, atol=1e-12)
+    assert np.abs(results[0]).max() > 0.0
+
+
+@pytest.mark.parametrize(
+    "num_elements", [0, -3, 2.5, True], ids=["zero", "negative", "fraction", "bool"]
+)
+def test_bad_element_count_raises(num_elements):
+    with pytest.raises(ValueError, match="num_elements"):
+        AncfCable(CableParams(), num_elements)
+
+
+def test_bad_end_kind_raises():
+    with pytest.raises(ValueError, match="end_b"):
+        AncfCable(CableParams(), 4, end_b="welded")
+
+
+@MODES
+def test_ends_farther_apart_than_the_cable_stretches_raise(time_step):
+    cable = AncfCable(CableParams(), 4, time_step=time_step)
+    context = cable.CreateDefaultContext()
+    with pytest.raises(ValueError, match="farther"):
+        cable.set_straight(context, [0, 0, 0], [250.0, 0, 0])
+    _fixed_ends(cable, context, np.zeros(3), np.array([230.0, 0.0, 0.0]))
+    with pytest.raises(ValueError, match="apart"):
+        cable.solve_static(context)
+
+
+@MODES
+def test_nan_input_raises_naming_the_port(time_step):
+    cable = AncfCable(CableParams(), 4, time_step=time_step, end_b="free")
+    context = cable.CreateDefaultContext()
+    cable.GetInputPort("end_a_kinematics").FixValue(context, [0, 0, np.nan, 0, 0, 0])
+    with pytest.raises(ValueError, match="end_a_kinematics"):
+        Simulator(cable, context).AdvanceTo(0.1)
+
+
+def test_unconnected_pinned_end_raises():
+    cable = AncfCable(CableParams(), 4, end_b="free")
+    context = cable.CreateDefaultContext()
+    with pytest.raises(ValueError, match="end_a_kinematics"):
+        cable.EvalTimeDerivatives(context)
+
+
+def test_diverging_state_reports_time_and_node():
+    """Fixed-step RK2 at 10 ms is far beyond the axial stability limit: the state blows up.
+
+    The per-step check stops it with the time and the element or node where it failed.
+    """
+    cable = AncfCable(CableParams(), 10, WaterParams.air(), end_b="free")
+    context = cable.CreateDefaultContext()
+    cable.GetInputPort("end_a_kinematics").FixValue(context, np.zeros(6))
+    cable.set_straight(context, [0, 0, 0], [200.0, 0, 0])
+    simulator = Simulator(cable, context)
+    ResetIntegratorFromFlags(simulator, "runge_kutta2", 0.01)
+    with pytest.raises(CableDivergenceError, match=r"diverged at t = [0-9.e+-]+ s: (node|element)"):
+        simulator.AdvanceTo(5.0)
+    assert context.get_time() < 5.0
+
+
+TIE_FREQUENCY_BODY_MASS = 416.0  # (kg) the thesis towfish
+
+
+def _towed_body_run(time_step, lumped, duration):
+    """Cable pinned at the origin in a 1 m/s current, a 416 kg body at end B; end_b force log."""
+    params = CableParams(normal_drag_coefficient=1.2)
+    water = WaterParams(current=[1.0, 0.0, 0.0])
+    body_params = TowedBodyParams(
+        mass=TIE_FREQUENCY_BODY_MASS, added_mass=0.0, displaced_volume=0.1, drag_area=0.3
+    )
+    builder = DiagramBuilder()
+    cable = builder.AddSystem(
+        AncfCable(params, 20, water, time_step=time_step, end_b=body_params if lumped else "pinned")
+    )
+    anchor = builder.AddSystem(ConstantVectorSource(np.zeros(6)))
+    builder.Connect(anchor.get_output_port(), cable.GetInputPort("end_a_kinematics"))
+    if not lumped:
+        body = builder.AddSystem(TowedBody(body_params, water))
+        builder.Connect(body.GetOutputPort("kinematics"), cable.GetInputPort("end_b_kinematics"))
+        builder.Connect(cable.GetOutputPort("end_b_force"), body.GetInputPort("cable_force"))
+    logger = LogVectorOutput(cable.GetOutputPort("end_b_force"), builder, publish_period=0.05)
+    diagram = builder.Build()
+    context = diagram.CreateDefaultContext()
+    end = np.array([150.0, 0.0, 130.0]) * 199.9 / np.hypot(150.0, 130.0)
+    cable.set_straight(cable.GetMyContextFromRoot(context), [0, 0, 0], end)
+    if not lumped:
+        body.set_state(body.GetMyContextFromRoot(context), end)
+    Simulator(diagram, context).AdvanceTo(duration)
+    log = logger.FindLog(context)
+    return log.sample_times(), log.data()
+
+
+def test_tie_frequency_estimate():
+    """omega = sqrt(EA / (l_e m)) is about 47 rad/s for 10 m elements and 416 kg (issue 3)."""
+    params = CableParams()
+    omega = np.sqrt(params.axial_stiffness / (10.0 * TIE_FREQUENCY_BODY_MASS))
+    assert omega == pytest.approx(47.1, abs=0.1)
+    assert omega * 0.02 < 1.0 < omega * 0.05  # held force: stable at 20 ms, not at 50 ms
+
+
+@pytest.mark.slow
+def test_held_tie_force_on_light_body_is_unstable_at_50ms_and_lumped_body_is_not():
+    """A 416 kg body fed the cable's force held for one 50 ms step oscillates wildly.
+
+    The same body as a lumped end body (solved inside the cable's implicit step) is stable
+    at 50 ms and agrees with the explicit coupling at 10 ms (omega h = 0.47, accurate).
+    """
+    physical_swing = 200.0  # (N) peak-to-peak of the settling force, well above its ~50 N
+    times, held = _towed_body_run(0.05, lumped=False, duration=6.0)
+    late = times > 3.0
+    assert np.ptp(held[2, late]) > 10 * physical_swing
+    times, lumped = _towed_body_run(0.05, lumped=True, duration=12.0)
+    _, fine = _towed_body_run(0.01, lumped=False, duration=12.0)
+    late = times > 8.0
+    assert np.ptp(lumped[2, late]) < physical_swing
+    np.testing.assert_allclose(lumped[:, -1], fine[:, -1], atol=2.0)  # (N)

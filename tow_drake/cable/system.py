@@ -1,0 +1,827 @@
+"""The ANCF tow cable as a Drake LeafSystem: ends, ties, continuous and discrete modes.
+
+The element physics (mass matrix, elastic, damping, weight, buoyancy and drag forces, their
+tangents, tension, statics) is :class:`tow_drake.cable.ancf.AncfCableModel` and
+:mod:`tow_drake.cable.statics`; this module couples it to the bodies at its ends and to
+Drake's simulator.
+
+Symbols (inside the quoted formulas only)
+-----------------------------------------
+==========  ==========================================================================
+q, v, a     generalized coordinates, velocities, accelerations, shape (6 (n + 1),);
+            node i holds [r_i (3), r_i' (3)] at q[6 i : 6 i + 6], node 0 at end A
+M           consistent mass matrix (constant, banded), plus any lumped end body
+f(q, v)     generalized force: elastic, internal damping, wet weight, drag
+c           indices of prescribed coordinates (positions of the pinned ends)
+lambda_c    constraint reaction on the cable at a pinned end, ``(M a - f)_c`` (N)
+m_b         translational mass of a lumped end body, its added mass included (kg)
+F_b         wet weight + drag + applied force on a lumped end body (N)
+n           number of elements; N = 6 (n + 1) coordinates
+==========  ==========================================================================
+
+Ends and ties
+-------------
+Each end is one of:
+
+``"pinned"`` (default)
+    A kinematic constraint: the end node's position and velocity are those at the
+    ``end_x_kinematics`` input (the gradient stays free: a pin, not a clamp). The force
+    on the attached body is the constraint reaction, ``-lambda_c = f_c - (M a)_c``, read
+    from the equations of motion at the tied coordinates (not from the strain of the end
+    element). The prescribed end's acceleration is taken as zero in that reaction (the
+    input carries no acceleration): the omitted term is the cable's consistent end mass
+    ``(M_cc) a_end`` (about rho A l_e / 3 times the body's acceleration, 5.7 kg for 10 m
+    elements), negligible beside the tension for towing.
+``"free"``
+    No tie: a streamer's tail. Its force output is zero.
+``TowedBodyParams``
+    A lumped end body (clump weight, depressor, or the translational proxy of a vehicle)
+    solved *inside* the cable's equations: its mass and added mass are added to the end
+    node, its wet weight and quadratic drag (on the velocity relative to the current) to
+    the end node's force, and the optional ``end_x_applied_force`` input (other forces on
+    the body, N, world) too. The force output is the cable's force on that body,
+    ``m_b a - F_b``.
+
+Interface for vehicles (6-DOF or point bodies)
+----------------------------------------------
+A vehicle outputs its tow point's world position and velocity (6: ``[p_WT (m), v_WT_W
+(m/s)]``, NED) from its state, connected to ``end_a_kinematics`` or ``end_b_kinematics``,
+and takes ``end_a_force`` / ``end_b_force`` (3, N, world NED, the force the cable applies
+to the vehicle at its tow point) as an input force at that point (its moment is
+``p_BT x R_BW F``). With ``time_step = 0`` the cable's force outputs depend on its state and
+on the kinematics inputs (direct feedthrough) but the vehicle's kinematics output depends
+on its state only, so the loop is no algebraic loop. With ``time_step > 0`` the force
+outputs come from the discrete state only (no feedthrough at all), sampled and held for
+one step: this explicit coupling is stable when the tie frequency
+``omega = sqrt(EA / (l_e m_body))`` satisfies ``omega h`` below about 1 (the 6950 kg
+towing vehicle: 11.5 rad/s, any step to 50 ms; the 416 kg towfish: 47 rad/s, unstable
+above about 20 ms). A light body at a cable step of 20-50 ms must therefore be the lumped
+end body above (stable at any step: its translation is implicit with the cable).
+
+Modes
+-----
+``time_step == 0``: continuous state ``[q, v]`` (second order), for Drake's integrators;
+``M a = f`` is solved with a banded Cholesky factor computed once. ``time_step > 0``:
+discrete state ``[q, v, a, force_a (3), force_b (3)]`` advanced by the generalized-alpha
+step of :mod:`tow_drake.cable.discrete`, the end kinematics (and current) sampled at each
+update; the prescribed end moves at the sampled velocity over the step.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from pydrake.common.value import Value
+from pydrake.systems.framework import BasicVector, EventStatus, LeafSystem, ValueProducer
+
+from tow_drake._validation import require_in_range, require_non_negative, require_vector
+from tow_drake.cable.ancf import AncfCableModel, CableEnd
+from tow_drake.cable.discrete import (
+    BandedFactor,
+    BandedMatrix,
+    ImplicitStepper,
+    StepDidNotConverge,
+)
+from tow_drake.cable.statics import StaticSolution, solve_static
+from tow_drake.params import CableParams, WaterParams
+from tow_drake.towed_body import TowedBodyParams
+
+__all__ = ["AncfCable", "CableDivergenceError"]
+
+END_PINNED = "pinned"
+END_FREE = "free"
+END_BODY = "body"
+_COORDINATES_PER_NODE = 6
+_BANDWIDTH = 11
+
+
+class CableDivergenceError(RuntimeError):
+    """The cable's state diverged (non-finite, over-stretched or runaway); says when and where."""
+
+
+@dataclass
+class _Dynamics:
+    """What one evaluation of the continuous equations yields (cached per context)."""
+
+    q: np.ndarray
+    v: np.ndarray
+    a: np.ndarray
+    force: np.ndarray
+    end_forces: np.ndarray  # shape (2, 3), on the attached bodies
+
+
+class AncfCable(LeafSystem):
+    """A 3-D ANCF tow cable tied at its ends.
+
+    ``M a = f(q, v) + lambda`` with ``lambda`` the tie reactions (symbols in the module
+    docstring); continuous state ``[q, v]`` when ``time_step == 0``, else discrete state
+    advanced by generalized-alpha steps.
+
+    .. pydrake_system::
+
+        name: AncfCable
+        input_ports:
+        - end_a_kinematics
+        - end_b_kinematics
+        - current (optional)
+        - end_a_applied_force (optional)
+        - end_b_applied_force (optional)
+        output_ports:
+        - end_a_force
+        - end_b_force
+        - node_positions
+        - node_velocities
+        - tension
+
+    Ports (world NED, SI):
+
+    - ``end_a_kinematics``, ``end_b_kinematics`` (6): ``[position (m), velocity (m/s)]``
+      of the attachment point; read only for a pinned end.
+    - ``current`` (3, m/s): uniform current; ``water.current`` when unconnected.
+    - ``end_a_applied_force``, ``end_b_applied_force`` (3, N): other forces on a lumped end
+      body (zero when unconnected); ignored for other ends.
+    - ``end_a_force``, ``end_b_force`` (3, N): the force the cable applies to the attached
+      body (zero for a free end).
+    - ``node_positions``, ``node_velocities`` (3 (n + 1)): ``[x0, y0, z0, x1, ...]``, node 0
+      at end A (m, m/s).
+    - ``tension`` (n g): axial tension EA eps at the kernel's axial Gauss points (g per
+      element; arc lengths in ``tension_arc_lengths``) (N), from the strain.
+
+    Parameters
+    ----------
+    params : CableParams
+        The cable.
+    num_elements : int
+        Number of ANCF elements n (positive).
+    water : WaterParams
+        Water (density 0 for air: :meth:`WaterParams.air`).
+    time_step : float
+        0 for continuous state; otherwise the period of the implicit step (s).
+    end_a, end_b : "pinned", "free" or TowedBodyParams
+        How each end is held (module docstring). Default: both pinned.
+    spectral_radius : float
+        Generalized-alpha rho_inf in [0, 1] (discrete mode). Default 0.8: damps the axial
+        modes the step cannot resolve, keeps the pendulum and transverse modes.
+    newton_tolerance : float
+        Largest Newton correction of a coordinate at convergence (m). Default 1e-8.
+    max_strain : float
+        Axial strain above which the state is declared diverged (-). Default 0.1.
+    max_node_speed : float
+        Node speed above which the state is declared diverged (m/s). Default 500.
+    added_mass : {"normal", "isotropic", "none"}
+        How the normal added mass enters M (see :class:`AncfCableModel`). With "normal",
+        M depends on the tangents: the continuous mode evaluates M(q) at every call; the
+        discrete mode holds M over a step and re-evaluates it at the start of a step once
+        a node's unit tangent has turned by more than ``mass_update_angle`` since the last
+        evaluation.
+    mass_update_angle : float
+        See ``added_mass`` (rad). Default 0.01: the inertia error is below m_a * 0.01 * a.
+    """
+
+    def __init__(
+        self,
+        params: CableParams,
+        num_elements: int,
+        water: WaterParams | None = None,
+        time_step: float = 0.0,
+        *,
+        end_a: str | TowedBodyParams = END_PINNED,
+        end_b: str | TowedBodyParams = END_PINNED,
+        spectral_radius: float = 0.8,
+        newton_tolerance: float = 1e-8,
+        max_strain: float = 0.1,
+        max_node_speed: float = 500.0,
+        added_mass: str = "normal",
+        mass_update_angle: float = 0.01,
+    ) -> None:
+        super().__init__()
+        self.params = params
+        self.water = WaterParams() if water is None else water
+        self.time_step = require_non_negative("time_step", time_step, "s")
+        self.model = AncfCableModel(params, num_elements, self.water, added_mass=added_mass)
+        self._constant_mass = added_mass != "normal" or self.model.added_mass_per_length == 0.0
+        self.num_elements = int(num_elements)
+        self.num_nodes = self.num_elements + 1
+        self.num_coordinates = _COORDINATES_PER_NODE * self.num_nodes
+        self.element_length = params.length / self.num_elements
+        self.max_strain = require_in_range("max_strain", max_strain, 0.0, 10.0, closed=False)
+        self.max_node_speed = require_non_negative("max_node_speed", max_node_speed, "m/s")
+        self._default_current = np.asarray(self.water.current, dtype=float)
+        self._mass_update_cosine = float(
+            np.cos(require_in_range("mass_update_angle", mass_update_angle, 0.0, np.pi / 2, "rad"))
+        )
+        self._mass_tangents: np.ndarray | None = None
+        self.tension_arc_lengths = self.model.tension_at_gauss_points(
+            self.model.straight_configuration(np.zeros(3), np.array([params.length, 0, 0]))
+        )[0]
+        """Unstretched arc lengths of the ``tension`` output's entries (m), from end A."""
+
+        self._end_kinds = []
+        self._end_bodies: list[TowedBodyParams | None] = []
+        for name, end in (("end_a", end_a), ("end_b", end_b)):
+            if isinstance(end, TowedBodyParams):
+                self._end_kinds.append(END_BODY)
+                self._end_bodies.append(end)
+            elif end in (END_PINNED, END_FREE):
+                self._end_kinds.append(end)
+                self._end_bodies.append(None)
+            else:
+                raise ValueError(
+                    f"{name} must be 'pinned', 'free' or a TowedBodyParams, got {end!r}"
+                )
+        self._end_nodes = (0, self.num_elements)
+        self._end_position_indices = [
+            _COORDINATES_PER_NODE * node + np.arange(3) for node in self._end_nodes
+        ]
+        prescribed = [
+            self._end_position_indices[end]
+            for end in range(2)
+            if self._end_kinds[end] == END_PINNED
+        ]
+        self._prescribed = np.concatenate(prescribed) if prescribed else np.zeros(0, dtype=int)
+        self._free_mask = np.ones(self.num_coordinates, dtype=bool)
+        self._free_mask[self._prescribed] = False
+
+        straight = self.model.straight_configuration(
+            np.zeros(3), np.array([params.length, 0.0, 0.0])
+        )
+        self._mass_banded = self._mass_general(straight)  # M at rest, straight
+        self._mass_operator = BandedMatrix(self.num_coordinates, _BANDWIDTH).update(
+            self._mass_banded
+        )
+        self._continuous_factor = self._constrained_mass_factor(self._mass_banded)
+
+        # ---- ports
+        self._end_kinematics_inputs = [
+            self.DeclareVectorInputPort("end_a_kinematics", 6),
+            self.DeclareVectorInputPort("end_b_kinematics", 6),
+        ]
+        self._current_input = self.DeclareVectorInputPort("current", 3)
+        self._applied_force_inputs = [
+            self.DeclareVectorInputPort("end_a_applied_force", 3),
+            self.DeclareVectorInputPort("end_b_applied_force", 3),
+        ]
+
+        n = self.num_coordinates
+        if self.time_step == 0.0:
+            self.DeclareContinuousState(
+                BasicVector(np.concatenate([straight, np.zeros(n)])), n, n, 0
+            )
+            self._dynamics_cache = self.DeclareCacheEntry(
+                description="cable dynamics",
+                value_producer=ValueProducer(
+                    allocate=Value[object]().Clone, calc=self._calc_dynamics_cache
+                ),
+                prerequisites_of_calc={self.all_sources_ticket()},
+            )
+            output_tickets = {self._dynamics_cache.ticket()}
+            self.DeclarePerStepPublishEvent(self._check_continuous_state)
+            self._stepper = None
+        else:
+            self._state_group = self.DeclareDiscreteState(
+                np.concatenate([straight, np.zeros(2 * n + 6)])
+            )
+            self._stepper = ImplicitStepper(
+                self._mass_banded,
+                _BANDWIDTH,
+                self._total_force_for_stepper,
+                self._total_tangents_for_stepper,
+                self._prescribed,
+                self.time_step,
+                spectral_radius=spectral_radius,
+                position_tolerance=newton_tolerance,
+            )
+            self._step_context_cache: dict = {}
+            self.DeclareInitializationDiscreteUpdateEvent(self._initialize_discrete)
+            self.DeclarePeriodicDiscreteUpdateEvent(self.time_step, 0.0, self._discrete_step)
+            output_tickets = {self.xd_ticket()}
+
+        self._end_force_outputs = [
+            self.DeclareVectorOutputPort(
+                name,
+                3,
+                lambda context, output, end=end: self._calc_end_force(context, output, end),
+                prerequisites_of_calc=output_tickets,
+            )
+            for end, name in enumerate(("end_a_force", "end_b_force"))
+        ]
+        self._node_positions_output = self.DeclareVectorOutputPort(
+            "node_positions",
+            3 * self.num_nodes,
+            self._calc_node_positions,
+            prerequisites_of_calc=output_tickets,
+        )
+        self._node_velocities_output = self.DeclareVectorOutputPort(
+            "node_velocities",
+            3 * self.num_nodes,
+            self._calc_node_velocities,
+            prerequisites_of_calc=output_tickets,
+        )
+        self._tension_output = self.DeclareVectorOutputPort(
+            "tension",
+            self.tension_arc_lengths.size,
+            self._calc_tension,
+            prerequisites_of_calc=output_tickets,
+        )
+
+    # ------------------------------------------------------------------ construction
+    def _mass_general(self, q: np.ndarray | None) -> np.ndarray:
+        """Mass matrix M(q) with lumped end bodies, (23, N) solve_banded layout (kg)."""
+        lower = self.model.mass_matrix_banded(q)
+        size = self.num_coordinates
+        b = _BANDWIDTH
+        mass = np.zeros((2 * b + 1, size))
+        mass[b:] = lower
+        for k in range(1, b + 1):
+            mass[b - k, k:] = lower[k, : size - k]
+        for end in range(2):
+            body = self._end_bodies[end]
+            if body is not None:
+                mass[_BANDWIDTH, self._end_position_indices[end]] += body.total_mass
+        return mass
+
+    def _constrained_mass_factor(self, mass: np.ndarray) -> BandedFactor:
+        """LU of M with prescribed rows and columns replaced by the identity."""
+        matrix = mass.copy()
+        b = _BANDWIDTH
+        for index in self._prescribed:
+            matrix[:, index] = 0.0
+            for j in range(max(0, index - b), min(self.num_coordinates, index + b + 1)):
+                matrix[b + index - j, j] = 0.0
+            matrix[b, index] = 1.0
+        factor = BandedFactor(b, b)
+        factor.factor(matrix)
+        return factor
+
+    # ------------------------------------------------------------------ helpers
+    @property
+    def end_kinds(self) -> tuple[str, str]:
+        """How each end is held: "pinned", "free" or "body"."""
+        return tuple(self._end_kinds)
+
+    def get_end_force_output_port(self, end: int):
+        """The ``end_a_force`` (end 0) or ``end_b_force`` (end 1) output port."""
+        return self._end_force_outputs[end]
+
+    def _current(self, context) -> np.ndarray:
+        if self._current_input.HasValue(context):
+            current = self._current_input.Eval(context)
+            if not np.all(np.isfinite(current)):
+                raise ValueError(
+                    f"AncfCable input 'current' must be finite [m/s], got {current} "
+                    f"at t = {context.get_time():.6g} s"
+                )
+            return current
+        return self._default_current
+
+    def _end_kinematics(self, context, end: int) -> np.ndarray:
+        port = self._end_kinematics_inputs[end]
+        if not port.HasValue(context):
+            raise ValueError(
+                f"AncfCable {('end_a', 'end_b')[end]} is pinned: connect or fix its input "
+                f"'{port.get_name()}' (6: position [m], velocity [m/s], world NED)"
+            )
+        kinematics = port.Eval(context)
+        if not np.all(np.isfinite(kinematics)):
+            raise ValueError(
+                f"AncfCable input '{port.get_name()}' must be finite [m, m/s], got "
+                f"{kinematics} at t = {context.get_time():.6g} s"
+            )
+        return kinematics
+
+    def _applied_forces(self, context) -> list[np.ndarray | None]:
+        forces: list[np.ndarray | None] = [None, None]
+        for end in range(2):
+            port = self._applied_force_inputs[end]
+            if self._end_kinds[end] == END_BODY and port.HasValue(context):
+                value = port.Eval(context)
+                if not np.all(np.isfinite(value)):
+                    raise ValueError(
+                        f"AncfCable input '{port.get_name()}' must be finite [N], got {value} "
+                        f"at t = {context.get_time():.6g} s"
+                    )
+                forces[end] = value
+        return forces
+
+    def _impose_pinned_ends(self, context, q: np.ndarray, v: np.ndarray) -> None:
+        """Overwrite the pinned ends' coordinates by the kinematics inputs (in place)."""
+        for end in range(2):
+            if self._end_kinds[end] == END_PINNED:
+                kinematics = self._end_kinematics(context, end)
+                indices = self._end_position_indices[end]
+                q[indices] = kinematics[:3]
+                v[indices] = kinematics[3:]
+
+    def _body_force(self, end: int, v: np.ndarray, current: np.ndarray, applied) -> np.ndarray:
+        """Wet weight + drag (+ applied force) on a lumped end body (N)."""
+        body = self._end_bodies[end]
+        velocity = v[self._end_position_indices[end]]
+        force = body.hydrostatic_and_drag_force(velocity, current, self.water)
+        if applied is not None:
+            force = force + applied
+        return force
+
+    def total_force(
+        self, q: np.ndarray, v: np.ndarray, current: np.ndarray, applied=(None, None)
+    ) -> np.ndarray:
+        """Generalized force f(q, v) with lumped end-body loads, shape (N,)."""
+        force = self.model.generalized_force(q, v, current)
+        for end in range(2):
+            if self._end_kinds[end] == END_BODY:
+                force[self._end_position_indices[end]] += self._body_force(
+                    end, v, current, applied[end]
+                )
+        return force
+
+    def total_tangents(
+        self, q: np.ndarray, v: np.ndarray, current: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """``K = -df/dq`` and ``C = -df/dv`` with the end bodies' drag, (23, N) banded."""
+        stiffness = self.model.stiffness_banded(q, v, current)
+        damping = self.model.damping_banded(q, v, current)
+        if any(body is not None for body in self._end_bodies):
+            damping = np.array(damping, copy=True)
+        for end in range(2):
+            body = self._end_bodies[end]
+            if body is None:
+                continue
+            indices = self._end_position_indices[end]
+            relative = v[indices] - current
+            speed = np.sqrt(relative @ relative)
+            block = body.drag_factor(self.water) * (
+                speed * np.eye(3) + (np.outer(relative, relative) / speed if speed > 0.0 else 0.0)
+            )
+            for row in range(3):
+                for col in range(3):
+                    damping[_BANDWIDTH + row - col, indices[col]] += block[row, col]
+        return stiffness, damping
+
+    def _total_force_for_stepper(self, q: np.ndarray, v: np.ndarray) -> np.ndarray:
+        inputs = self._step_context_cache
+        return self.total_force(q, v, inputs["current"], inputs["applied"])
+
+    def _total_tangents_for_stepper(self, q: np.ndarray, v: np.ndarray):
+        return self.total_tangents(q, v, self._step_context_cache["current"])
+
+    def _end_forces_from_balance(
+        self,
+        inertia: np.ndarray,
+        force: np.ndarray,
+        acceleration: np.ndarray,
+        v: np.ndarray,
+        current: np.ndarray,
+        applied,
+    ) -> np.ndarray:
+        """Forces on the attached bodies, shape (2, 3), from ``M a``, ``f`` and ``a``."""
+        end_forces = np.zeros((2, 3))
+        for end in range(2):
+            indices = self._end_position_indices[end]
+            if self._end_kinds[end] == END_PINNED:
+                end_forces[end] = force[indices] - inertia[indices]
+            elif self._end_kinds[end] == END_BODY:
+                body = self._end_bodies[end]
+                # The body's own balance: m_b a_end = F_b + (force of the cable on it).
+                end_forces[end] = body.total_mass * acceleration[indices] - self._body_force(
+                    end, v, current, applied[end]
+                )
+        return end_forces
+
+    # ------------------------------------------------------------------ continuous mode
+    def _state_q_v(self, context) -> tuple[np.ndarray, np.ndarray]:
+        n = self.num_coordinates
+        if self.time_step == 0.0:
+            state = context.get_continuous_state_vector().CopyToVector()
+        else:
+            state = context.get_discrete_state(self._state_group).value()
+        return state[:n].copy(), state[n : 2 * n].copy()
+
+    def _calc_dynamics_cache(self, context, abstract_value) -> None:
+        q, v = self._state_q_v(context)
+        self._impose_pinned_ends(context, q, v)
+        current = self._current(context)
+        applied = self._applied_forces(context)
+        force = self.total_force(q, v, current, applied)
+        a, inertia = self._accelerations(q, force)
+        if not np.all(np.isfinite(a)):
+            self._raise_divergence(context.get_time(), q, v, a)
+        end_forces = self._end_forces_from_balance(inertia, force, a, v, current, applied)
+        abstract_value.set_value(_Dynamics(q=q, v=v, a=a, force=force, end_forces=end_forces))
+
+    def _accelerations(self, q: np.ndarray, force: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Solve ``M a = f`` on the free coordinates (a = 0 on the prescribed); return a, M a."""
+        rhs = force.copy()
+        rhs[~self._free_mask] = 0.0
+        if self._constant_mass:
+            operator, factor = self._mass_operator, self._continuous_factor
+        else:
+            mass = self._mass_general(q)
+            operator = self._mass_operator.update(mass)
+            factor = self._constrained_mass_factor(mass)
+        a = factor.solve(rhs)
+        return a, operator.multiply(a)
+
+    def DoCalcTimeDerivatives(self, context, derivatives) -> None:
+        if self.time_step > 0.0:
+            return  # discrete mode: no continuous state
+        dynamics = self._dynamics_cache.Eval(context)
+        velocity = np.where(self._free_mask, dynamics.v, 0.0)
+        derivatives.get_mutable_vector().SetFromVector(np.concatenate([velocity, dynamics.a]))
+
+    def _check_continuous_state(self, context) -> EventStatus:
+        q, v = self._state_q_v(context)
+        self._impose_pinned_ends(context, q, v)
+        self._check_state(context.get_time(), q, v)
+        return EventStatus.Succeeded()
+
+    # ------------------------------------------------------------------ discrete mode
+    def _initialize_discrete(self, context, discrete_state) -> EventStatus:
+        q, v = self._state_q_v(context)
+        self._impose_pinned_ends(context, q, v)
+        current = self._current(context)
+        applied = self._applied_forces(context)
+        force = self.total_force(q, v, current, applied)
+        a, inertia = self._accelerations(q, force)
+        end_forces = self._end_forces_from_balance(inertia, force, a, v, current, applied)
+        discrete_state.get_mutable_vector(self._state_group).SetFromVector(
+            np.concatenate([q, v, a, end_forces.ravel()])
+        )
+        self._stepper.invalidate()
+        self._mass_tangents = None
+        return EventStatus.Succeeded()
+
+    def _discrete_step(self, context, discrete_state) -> EventStatus:
+        n = self.num_coordinates
+        state = context.get_discrete_state(self._state_group).value()
+        q0 = state[:n].copy()
+        v0 = state[n : 2 * n].copy()
+        a0 = state[2 * n : 3 * n]
+        self._impose_pinned_ends(context, q0, v0)
+        current = self._current(context)
+        applied = self._applied_forces(context)
+        self._step_context_cache = {"current": current, "applied": applied}
+        time = context.get_time()
+        if not self._constant_mass:
+            self._update_step_mass(q0)
+        try:
+            result = self._stepper.step(q0, v0, a0)
+        except StepDidNotConverge as error:
+            node = error.worst_coordinate // _COORDINATES_PER_NODE
+            raise CableDivergenceError(
+                f"AncfCable diverged in the step from t = {time:.6g} s: {error} "
+                f"(worst at node {node}, arc length {node * self.element_length:.4g} m)"
+            ) from error
+        self._check_state(time + self.time_step, result.q, result.v)
+        alpha_m = self._stepper.coefficients.alpha_m
+        acceleration_alpha = (1.0 - alpha_m) * result.a + alpha_m * np.where(
+            self._free_mask, a0, 0.0
+        )
+        end_forces = self._end_forces_from_balance(
+            result.inertia_alpha,
+            result.force_alpha,
+            acceleration_alpha,
+            result.v_alpha,
+            current,
+            applied,
+        )
+        discrete_state.get_mutable_vector(self._state_group).SetFromVector(
+            np.concatenate([result.q, result.v, result.a, end_forces.ravel()])
+        )
+        return EventStatus.Succeeded()
+
+    def _update_step_mass(self, q: np.ndarray) -> None:
+        """Re-evaluate M(q) for the step if a node tangent turned by ``mass_update_angle``."""
+        gradients = q.reshape(self.num_nodes, _COORDINATES_PER_NODE)[:, 3:]
+        tangents = gradients / np.sqrt(np.einsum("ij,ij->i", gradients, gradients))[:, None]
+        reference = self._mass_tangents
+        if reference is not None:
+            cosines = np.einsum("ij,ij->i", tangents, reference)
+            if cosines.min() >= self._mass_update_cosine:
+                return
+        self._stepper.set_mass(self._mass_general(q))
+        self._mass_tangents = tangents
+
+    # ------------------------------------------------------------------ checks
+    def _check_state(self, time: float, q: np.ndarray, v: np.ndarray) -> None:
+        """Raise :class:`CableDivergenceError` if the state is non-finite or runaway."""
+        nodes_q = q.reshape(self.num_nodes, _COORDINATES_PER_NODE)
+        nodes_v = v.reshape(self.num_nodes, _COORDINATES_PER_NODE)
+        chord = nodes_q[1:, :3] - nodes_q[:-1, :3]
+        chord_squared = np.einsum("ij,ij->i", chord, chord)
+        speed_squared = np.einsum("ij,ij->i", nodes_v[:, :3], nodes_v[:, :3])
+        stretch_limit = ((1.0 + self.max_strain) * self.element_length) ** 2
+        # NaN fails every comparison: test the negations so that it is caught here.
+        if (
+            chord_squared.max() <= stretch_limit
+            and speed_squared.max() <= self.max_node_speed**2
+            and np.isfinite(q.sum() + v.sum())
+        ):
+            return
+        if not np.isfinite(q.sum() + v.sum()):
+            self._raise_divergence(time, q, v, None)
+        worst = int(np.argmax(chord_squared))
+        if chord_squared[worst] > stretch_limit:
+            stretch = np.sqrt(chord_squared[worst]) / self.element_length - 1.0
+            raise CableDivergenceError(
+                f"AncfCable diverged at t = {time:.6g} s: element {worst} (nodes {worst}-"
+                f"{worst + 1}, arc length {worst * self.element_length:.4g}-"
+                f"{(worst + 1) * self.element_length:.4g} m) is stretched by "
+                f"{stretch:.3g}, above max_strain {self.max_strain:g}"
+            )
+        fastest = int(np.argmax(speed_squared))
+        raise CableDivergenceError(
+            f"AncfCable diverged at t = {time:.6g} s: node {fastest} (arc length "
+            f"{fastest * self.element_length:.4g} m) moves at "
+            f"{np.sqrt(speed_squared[fastest]):.4g} m/s, above max_node_speed "
+            f"{self.max_node_speed:g} m/s"
+        )
+
+    def _raise_divergence(self, time, q, v, a) -> None:
+        for name, values in (("position", q), ("velocity", v), ("acceleration", a)):
+            if values is None:
+                continue
+            bad = np.flatnonzero(~np.isfinite(values))
+            if bad.size:
+                node = int(bad[0]) // _COORDINATES_PER_NODE
+                raise CableDivergenceError(
+                    f"AncfCable diverged at t = {time:.6g} s: non-finite {name} at node "
+                    f"{node} (arc length {node * self.element_length:.4g} m)"
+                )
+
+    # ------------------------------------------------------------------ outputs
+    def _output_q_v(self, context) -> tuple[np.ndarray, np.ndarray]:
+        if self.time_step == 0.0:
+            dynamics = self._dynamics_cache.Eval(context)
+            return dynamics.q, dynamics.v
+        return self._state_q_v(context)
+
+    def _calc_end_force(self, context, output: BasicVector, end: int) -> None:
+        if self.time_step == 0.0:
+            output.SetFromVector(self._dynamics_cache.Eval(context).end_forces[end])
+        else:
+            n = self.num_coordinates
+            state = context.get_discrete_state(self._state_group).value()
+            output.SetFromVector(state[3 * n + 3 * end : 3 * n + 3 * end + 3])
+
+    def _calc_node_positions(self, context, output: BasicVector) -> None:
+        q, _ = self._output_q_v(context)
+        output.SetFromVector(q.reshape(self.num_nodes, _COORDINATES_PER_NODE)[:, :3].ravel())
+
+    def _calc_node_velocities(self, context, output: BasicVector) -> None:
+        _, v = self._output_q_v(context)
+        output.SetFromVector(v.reshape(self.num_nodes, _COORDINATES_PER_NODE)[:, :3].ravel())
+
+    def _calc_tension(self, context, output: BasicVector) -> None:
+        q, _ = self._output_q_v(context)
+        output.SetFromVector(self.model.tension_at_gauss_points(q)[1])
+
+    # ------------------------------------------------------------------ state access
+    def get_coordinates(self, context) -> tuple[np.ndarray, np.ndarray]:
+        """The cable's (q, v) in ``context`` (copies; pinned ends as stored)."""
+        return self._state_q_v(context)
+
+    def set_coordinates(self, context, q: np.ndarray, v: np.ndarray | None = None) -> None:
+        """Set (q, v) (v = 0 by default); in the discrete mode, a = 0 and the forces too."""
+        n = self.num_coordinates
+        q = require_vector("q", q, n, "m")
+        v = np.zeros(n) if v is None else require_vector("v", v, n, "m/s")
+        if self.time_step == 0.0:
+            context.SetContinuousState(np.concatenate([q, v]))
+        else:
+            context.SetDiscreteState(self._state_group, np.concatenate([q, v, np.zeros(n + 6)]))
+            self._stepper.invalidate()
+            self._mass_tangents = None
+
+    def set_straight(self, context, start, end) -> None:
+        """Put the nodes evenly spaced on the segment ``start`` -> ``end``, at rest.
+
+        Parameters
+        ----------
+        context : Context
+            This system's context.
+        start, end : array_like, shape (3,)
+            Positions of node 0 (end A) and node n (end B), world NED (m).
+
+        Raises
+        ------
+        ValueError
+            If a point is not finite, or if they are farther apart than the cable's length
+            times (1 + max_strain).
+        """
+        start = require_vector("start", start, 3, "m")
+        end = require_vector("end", end, 3, "m")
+        distance = float(np.linalg.norm(end - start))
+        limit = (1.0 + self.max_strain) * self.params.length
+        if distance > limit:
+            raise ValueError(
+                f"set_straight: the end points are {distance:.6g} m apart, farther than the "
+                f"cable of length {self.params.length:g} m can stretch to (max_strain "
+                f"{self.max_strain:g}: at most {limit:.6g} m)"
+            )
+        self.set_coordinates(context, self.model.straight_configuration(start, end))
+
+    def solve_static(
+        self, context, *, from_current_state: bool = False, **options
+    ) -> StaticSolution:
+        """Move the state to static equilibrium for the ends and current at the inputs.
+
+        The pinned ends sit at the positions at their inputs (velocities ignored), the
+        current is the ``current`` input (or ``water.current``); a lumped end body carries
+        its wet weight, the drag of the current on it at rest and its applied force; a free
+        end is unloaded. Velocities and accelerations are set to zero, and in the discrete
+        mode the stored end forces are those of the equilibrium.
+
+        Parameters
+        ----------
+        context : Context
+            This system's context (the pinned ends' inputs must be connected or fixed).
+        from_current_state : bool
+            Start Newton from the context's state (default: the kernel statics' own start
+            with load continuation, robust for slack, taut and streaming cables).
+        **options
+            Passed to :func:`tow_drake.cable.statics.solve_static` (``tolerance``,
+            ``max_iterations``).
+
+        Returns
+        -------
+        StaticSolution
+            The kernel's solution (``q``, end reactions, iterations).
+
+        Raises
+        ------
+        ValueError
+            If the pinned ends are farther apart than the cable can stretch to, an input is
+            not finite, or no end is pinned (a cable with no pinned end has no static
+            equilibrium in the system's sense).
+        """
+        current = np.array(self._current(context), dtype=float)
+        applied = self._applied_forces(context)
+        ends = []
+        for end in range(2):
+            kind = self._end_kinds[end]
+            if kind == END_PINNED:
+                ends.append(CableEnd("pinned", position=self._end_kinematics(context, end)[:3]))
+            elif kind == END_BODY:
+                load = self._body_force(end, np.zeros(self.num_coordinates), current, applied[end])
+                ends.append(CableEnd("free", force=load))
+            else:
+                ends.append(CableEnd("free"))
+        if END_PINNED not in self._end_kinds:
+            raise ValueError(
+                "solve_static needs at least one pinned end (end_a or end_b = 'pinned'), got "
+                f"end kinds {self.end_kinds}"
+            )
+        initial = self._state_q_v(context)[0] if from_current_state else None
+        solution = solve_static(
+            self.model, ends[0], ends[1], current=current, initial=initial, **options
+        )
+        q_static = solution.q
+        self.set_coordinates(context, q_static)
+        if self.time_step > 0.0:
+            n = self.num_coordinates
+            v = np.zeros(n)
+            force = self.total_force(q_static, v, current, applied)
+            end_forces = self._end_forces_from_balance(np.zeros(n), force, v, v, current, applied)
+            context.SetDiscreteState(
+                self._state_group,
+                np.concatenate([q_static, v, np.zeros(n), end_forces.ravel()]),
+            )
+        return solution
+
+    # ------------------------------------------------------------------ energy
+    def mechanical_energy(self, context) -> dict[str, float]:
+        """Kinetic, gravitational (wet weight) and elastic energy of the cable (J).
+
+        Lumped end bodies contribute their kinetic energy and the potential of their wet
+        weight. The gravitational potential is ``-f_w . q`` with ``f_w`` the constant
+        generalized wet-weight force (zero at the NED origin).
+        """
+        q, v = self._state_q_v(context)
+        if any(kind == END_PINNED for kind in self._end_kinds):
+            self._impose_pinned_ends(context, q, v)
+        mass = self._mass_banded if self._constant_mass else self._mass_general(q)
+        kinetic = 0.5 * float(v @ _banded_multiply(mass, v))
+        cable_gravity = -float(self.model.gravity_force @ q)
+        elastic = float(self.model.potential_energy(q)) - cable_gravity
+        gravity = cable_gravity
+        for end in range(2):
+            body = self._end_bodies[end]
+            if body is not None:
+                gravity -= body.wet_weight(self.water) * q[self._end_position_indices[end][2]]
+        return {
+            "kinetic": kinetic,
+            "gravity": gravity,
+            "elastic": elastic,
+            "total": kinetic + gravity + elastic,
+        }
+
+
+def _banded_multiply(banded: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """``A @ x`` for ``A`` in solve_banded layout with bandwidth 11 both sides."""
+    b = _BANDWIDTH
+    n = x.shape[0]
+    result = banded[b] * x
+    for offset in range(1, b + 1):
+        result[: n - offset] += banded[b - offset, offset:] * x[offset:]
+        result[offset:] += banded[b + offset, : n - offset] * x[: n - offset]
+    return result
