@@ -1,0 +1,228 @@
+"""Static reference cases of the ANCF cable: cantilever, catenary, towing in a current."""
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+from scipy.optimize import brentq, fsolve
+
+from tow_drake import CableParams, WaterParams
+from tow_drake.cable import AncfCableModel, CableEnd, solve_static
+
+NO_GRAVITY = WaterParams(density=0.0, gravity=0.0)
+ELASTICA_PUBLISHED = np.array([0.55500, 0.81061, 1.43029])  # u/L, v/L, tip angle (rad)
+CANTILEVER_RTOL = 5e-4  # the issue's 0.05 %
+CATENARY_SAG_TOL = 1e-3  # (m)
+CATENARY_H_RTOL = 1e-5  # the issue's 0.001 %
+TOW_END_TOL = 0.04  # (m), the issue's 4 cm
+
+
+def elastica_tip(length: float, ei: float, ea: float, load: float) -> np.ndarray:
+    """Cantilever with a tip load across the clamp, by shooting on the elastica ODE.
+
+    Energy per unit reference length EA/2 eps^2 + EI/2 kappa^2 (the cable's), so for
+    finite EA this is the extensible elastica; ``ea = inf`` gives the classical one.
+    Returns (u / L, v / L, tip angle).
+    """
+
+    def rhs(_x: float, y: np.ndarray) -> list[float]:
+        theta, moment = y[0], y[1]
+        strain = (
+            0.0 if np.isinf(ea) else (load * np.sin(theta) + moment**2 / ei) / (ea - moment**2 / ei)
+        )
+        stretch = 1.0 + strain
+        return [
+            moment * stretch**2 / ei,
+            -stretch * load * np.cos(theta),
+            stretch * np.cos(theta),
+            stretch * np.sin(theta),
+        ]
+
+    def shoot(root_moment: float) -> np.ndarray:
+        sol = solve_ivp(
+            rhs,
+            (0.0, length),
+            [0.0, root_moment, 0.0, 0.0],
+            rtol=1e-12,
+            atol=1e-12,
+            method="DOP853",
+        )
+        return sol.y[:, -1]
+
+    root = brentq(lambda m0: shoot(m0)[1], 0.0, 1.5 * load * length, xtol=1e-14)
+    theta, _, x, z = shoot(root)
+    return np.array([1.0 - x / length, z / length, theta])
+
+
+def cantilever(num_elements: int, load: float) -> tuple[AncfCableModel, np.ndarray]:
+    params = CableParams(length=2.0)
+    model = AncfCableModel(params, num_elements, NO_GRAVITY)
+    solution = solve_static(
+        model,
+        CableEnd("clamped", position=[0.0, 0.0, 0.0], tangent=[1.0, 0.0, 0.0]),
+        CableEnd("free", force=[0.0, 0.0, load]),
+    )
+    tip = model.node_positions(solution.q)[-1]
+    gradient = model.node_gradients(solution.q)[-1]
+    length = params.length
+    return model, np.array(
+        [1.0 - tip[0] / length, tip[2] / length, np.arctan2(gradient[2], gradient[0])]
+    )
+
+
+def test_elastica_reference_reproduces_published_numbers() -> None:
+    ei = CableParams().bending_stiffness_value
+    tip = elastica_tip(2.0, ei, np.inf, 10.0 * ei / 4.0)
+    assert np.allclose(tip, ELASTICA_PUBLISHED, atol=6e-6)
+
+
+def test_large_deflection_cantilever() -> None:
+    """Case 1: P L^2 / EI = 10, 8 elements."""
+    params = CableParams(length=2.0)
+    ei, ea = params.bending_stiffness_value, params.axial_stiffness
+    load = 10.0 * ei / params.length**2
+    _, got = cantilever(8, load)
+    # Against the inextensible elastica (the issue's numbers).
+    assert np.all(np.abs(got - ELASTICA_PUBLISHED) <= CANTILEVER_RTOL * ELASTICA_PUBLISHED)
+    # Against the extensible elastica of the same cable: the stretch (tip strain ~P / EA
+    # = 2.6e-4) moves v / L by +4.5e-4 of itself; the discretisation error is smaller.
+    extensible = elastica_tip(params.length, ei, ea, load)
+    assert np.all(np.abs(got - extensible) <= CANTILEVER_RTOL * extensible)
+
+
+def test_small_load_cantilever_matches_beam_theory() -> None:
+    params = CableParams(length=2.0)
+    ei = params.bending_stiffness_value
+    load = 1e-4 * ei / params.length**2
+    model, got = cantilever(4, load)
+    linear = load * params.length**3 / (3.0 * ei)
+    assert got[1] * params.length == pytest.approx(linear, rel=1e-4)
+    del model
+
+
+def test_cantilever_convergence_order() -> None:
+    """Case 7: errors against the extensible elastica fall fast as elements double."""
+    params = CableParams(length=2.0)
+    ei, ea = params.bending_stiffness_value, params.axial_stiffness
+    load = 10.0 * ei / params.length**2
+    reference = elastica_tip(params.length, ei, ea, load)
+    errors = [abs(cantilever(n, load)[1][1] - reference[1]) for n in (2, 4, 8, 16)]
+    orders = np.log2(np.array(errors[:-1]) / np.array(errors[1:]))
+    assert np.all(orders > 2.5), orders  # cubic Hermite elements: at least ~3
+
+
+def irvine_catenary(span: float, length: float, w: float, ea: float) -> tuple[float, float]:
+    """Elastic catenary between level supports (Irvine 1981): (H, mid-span sag)."""
+    weight = w * length
+    vertical = weight / 2.0
+
+    def x_at(s: float, h: float) -> float:
+        return h * s / ea + h / w * (np.arcsinh(vertical / h) - np.arcsinh((vertical - w * s) / h))
+
+    (h,) = fsolve(lambda h: x_at(length, h[0]) - span, [w * length])
+    s = length / 2.0
+    sag = w * s / ea * (vertical / w - s / 2.0) + h / w * (
+        np.sqrt(1.0 + (vertical / h) ** 2) - np.sqrt(1.0 + ((vertical - w * s) / h) ** 2)
+    )
+    return float(h), float(sag)
+
+
+def catenary(params: CableParams, num_elements: int) -> tuple[float, float]:
+    model = AncfCableModel(params, num_elements, WaterParams())
+    solution = solve_static(
+        model,
+        CableEnd("pinned", position=[0.0, 0.0, 0.0]),
+        CableEnd("pinned", position=[150.0, 0, 0]),
+    )
+    sag = model.positions_at(solution.q, [params.length / 2.0])[0, 2]
+    assert solution.end_a_force[0] == pytest.approx(-solution.end_b_force[0], rel=1e-9)
+    return float(solution.end_a_force[0]), float(sag)
+
+
+def test_elastic_catenary() -> None:
+    """Case 2: 200 m in water, pins 150 m apart, EI reduced 1000-fold, 20 elements."""
+    params = CableParams(bending_stiffness=0.97097)
+    h_ref, sag_ref = irvine_catenary(
+        150.0, params.length, params.wet_weight_per_length(WaterParams()), params.axial_stiffness
+    )
+    assert h_ref == pytest.approx(197.674, abs=1e-3)
+    assert sag_ref == pytest.approx(58.8710, abs=1e-4)
+    h, sag = catenary(params, 20)
+    assert abs(sag - sag_ref) < CATENARY_SAG_TOL
+    assert h == pytest.approx(h_ref, rel=CATENARY_H_RTOL)
+    # With the real bending stiffness the horizontal tension is 0.14 % lower.
+    h_real, _ = catenary(CableParams(), 20)
+    assert (h_ref - h_real) / h_ref == pytest.approx(0.0014, abs=0.0001)
+
+
+TOW_CABLE = CableParams(normal_drag_coefficient=1.2, tangential_drag_coefficient=0.01)
+TOW_WATER = WaterParams(current=[-1.0, 0.0, 0.0])  # tow point fixed, water flows aft
+
+
+@pytest.mark.parametrize(
+    ("end_body", "end_expected", "top_tension"),
+    [
+        (CableEnd("free"), (186.377, -72.563), 373.09),
+        (CableEnd("free", force=[0.0, 0.0, 2894.0], drag_area=0.3), (113.075, -157.239), 3506.11),
+    ],
+    ids=["pode-no-body", "end-body"],
+)
+def test_towing_in_current(
+    end_body: CableEnd, end_expected: tuple[float, float], top_tension: float
+) -> None:
+    """Case 5 statics, 40 elements: the free end streams behind and below the tow point."""
+    model = AncfCableModel(TOW_CABLE, 40, TOW_WATER)
+    solution = solve_static(model, CableEnd("pinned", position=[0.0, 0.0, 0.0]), end_body)
+    end = model.node_positions(solution.q)[-1]
+    # Downstream distance and height above the end (the issue's plane of the flow).
+    got = np.array([-end[0], -end[2]])
+    assert np.linalg.norm(got - np.array(end_expected)) <= TOW_END_TOL
+    assert abs(end[1]) < 1e-9
+    assert np.linalg.norm(solution.end_a_force) == pytest.approx(top_tension, rel=1e-4)
+
+
+def test_streaming_cable_without_body_is_straight_at_the_critical_angle() -> None:
+    model = AncfCableModel(TOW_CABLE, 20, TOW_WATER)
+    solution = solve_static(model, CableEnd("pinned", position=[0.0, 0.0, 0.0]), CableEnd("free"))
+    positions = model.node_positions(solution.q)
+    angles = np.degrees(np.arctan2(positions[1:, 2], -positions[1:, 0]))
+    assert np.allclose(angles, 21.2727, atol=2e-3)
+
+
+@pytest.mark.parametrize(
+    ("end_b", "match"),
+    [
+        (CableEnd("pinned", position=[203.0, 0.0, 0.0]), "farther than the cable"),
+        (CableEnd("free"), None),
+    ],
+    ids=["too-far", "free"],
+)
+def test_bad_static_input(end_b: CableEnd, match: str | None) -> None:
+    model = AncfCableModel(CableParams(), 10, WaterParams())
+    if match is not None:
+        with pytest.raises(ValueError, match=match):
+            solve_static(model, CableEnd("pinned", position=[0.0, 0.0, 0.0]), end_b)
+    else:
+        with pytest.raises(ValueError, match="both are free"):
+            solve_static(model, CableEnd("free"), end_b)
+
+
+def test_nan_inputs_rejected() -> None:
+    with pytest.raises(ValueError, match="position"):
+        CableEnd("pinned", position=[0.0, np.nan, 0.0])
+    model = AncfCableModel(CableParams(), 10, WaterParams())
+    with pytest.raises(ValueError, match="current"):
+        solve_static(
+            model,
+            CableEnd("pinned", position=[0.0, 0.0, 0.0]),
+            CableEnd("free"),
+            current=[np.nan, 0.0, 0.0],
+        )
+
+
+def test_taut_and_slack_inclined_pins_converge_from_the_default_start() -> None:
+    model = AncfCableModel(CableParams(), 20, WaterParams(current=[0.3, 0.5, 0.0]))
+    for far in ([150.0, 40.0, 60.0], [180.0, 0.0, 87.0]):
+        solution = solve_static(
+            model, CableEnd("pinned", position=[0.0, 0.0, 0.0]), CableEnd("pinned", position=far)
+        )
+        assert solution.residual_norm < 1e-6
