@@ -22,6 +22,8 @@ from typing import Any, TypeVar
 from pydrake.common.yaml import yaml_load_typed
 
 from tow_drake._validation import (
+    require_finite,
+    require_in_range,
     require_non_negative,
     require_positive,
     require_vector,
@@ -156,6 +158,196 @@ class CableParams:
 
 
 @dataclass
+class HullCoefficients:
+    """Hydrodynamic data of a reference hull, scaled to each vehicle by the prime system.
+
+    The defaults are the REMUS 100 AUV of Prestero (2001, MIT MS thesis, Tables 2.1, 4.x)
+    as revised by Hall & Anstee (2011, DSTO-TR-2576): a Myring hull of length 1.3327 m
+    and diameter 0.191 m in water of 1030 kg/m^3. A coefficient with units kg m^k is scaled
+    to a vehicle of length L in water of density rho by (rho / rho_ref) (L / L_ref)^(3 + k)
+    (Fossen 2021, Section 6.5: prime system, forces / (rho L^2 U^2 / 2)). In prime units
+    the thesis vehicles have nearly the mass of REMUS 100 (m' = m / (rho L^3 / 2) = 0.025
+    towing vehicle, 0.023 towfish, 0.025 REMUS), which is what makes the scaling defensible.
+
+    Only coefficients that come from the flow around the hull are given here; what can be
+    derived (crossflow drag integrals, Coriolis and Munk moments of the added mass, fin and
+    body lift) is computed from the geometry in :mod:`tow_drake.hull`, so it is not counted
+    twice. Recorded choices where the REMUS sources disagree:
+
+    - Prestero's table gives Y_v|v| = -1310 kg/m but Z_w|w| = -131 kg/m on an
+      axisymmetric hull. Here both come from the crossflow integral
+      -rho Cdc ∫ R(x) dx with Cdc = 1.1, which gives -131 kg/m: the 1310 is a slip.
+    - Roll: Prestero gives K_pdot = -0.0141 kg m^2 and K_p|p| = -0.00130 kg m^2;
+      Hall & Anstee revise them to -0.0704 and -0.130. The revised pair is used.
+    - The Munk moments are kept: they arise from the added-mass Coriolis matrix C_A(nu_r)
+      (Fossen 2021, eq. 6.43) and are not zeroed as in Fossen's Python REMUS model.
+
+    Attributes
+    ----------
+    reference_length : float
+        Hull length of the reference vehicle (m). 1.3327.
+    reference_density : float
+        Water density of the reference data (kg/m^3). 1030.
+    nose_length, mid_length, tail_length : float
+        Myring profile lengths a, b, c (m): 0.191, 0.654, 0.541.
+    nose_offset, tail_offset : float
+        Truncations of the nose and tail, a_offset and c_offset (m): 0.0165, 0.0368.
+    nose_shape_exponent : float
+        Myring n (-): 2.
+    tail_half_angle : float
+        Myring theta (rad): 0.436.
+    diameter : float
+        Maximum hull diameter d (m): 0.191.
+    surge_drag_coefficient : float
+        Axial drag coefficient on the frontal area (-): 0.2, X_u|u| = -rho c_du A_f / 2.
+    crossflow_drag_coefficient : float
+        Cdc of a cylinder in crossflow (-): 1.1 (Hoerner).
+    body_lift_coefficient : float
+        C_ydbeta, body lift slope on d^2 (-): 1.2.
+    body_lift_center : float
+        x_cp, centre of pressure of body lift, forward of the centre of buoyancy (m): 0.321.
+    fin_lift_slope : float
+        c_L_alpha of one fin (1/rad): 3.12.
+    fin_area : float
+        Planform area S_fin of one fin (m^2): 0.00665.
+    fin_position : float
+        x_fin, fin post position forward of the centre of buoyancy (m): -0.6827.
+    rudder_effectiveness : float
+        Factor on rudder lift (-): 1.0 (Hall & Anstee reduce it to 1/3.5 for the REMUS
+        rudder; the thesis vehicles' fins are not documented).
+    X_udot, Y_vdot, Y_rdot, Z_wdot, Z_qdot, K_pdot, M_wdot, M_qdot, N_vdot, N_rdot : float
+        Added-mass derivatives about the centre of buoyancy (kg, kg m, kg m^2).
+    K_pp : float
+        Roll drag K_p|p| (kg m^2).
+    """
+
+    reference_length: float = 1.3327
+    reference_density: float = 1030.0
+    nose_length: float = 0.191
+    mid_length: float = 0.654
+    tail_length: float = 0.541
+    nose_offset: float = 0.0165
+    tail_offset: float = 0.0368
+    nose_shape_exponent: float = 2.0
+    tail_half_angle: float = 0.436
+    diameter: float = 0.191
+    surge_drag_coefficient: float = 0.2
+    crossflow_drag_coefficient: float = 1.1
+    body_lift_coefficient: float = 1.2
+    body_lift_center: float = 0.321
+    fin_lift_slope: float = 3.12
+    fin_area: float = 0.00665
+    fin_position: float = -0.6827
+    rudder_effectiveness: float = 1.0
+    X_udot: float = -0.93  # kg
+    Y_vdot: float = -35.5  # kg
+    Y_rdot: float = 1.93  # kg m
+    Z_wdot: float = -35.5  # kg
+    Z_qdot: float = -1.93  # kg m
+    K_pdot: float = -0.0704  # kg m^2 (Hall & Anstee 2011)
+    M_wdot: float = -1.93  # kg m
+    M_qdot: float = -4.88  # kg m^2
+    N_vdot: float = 1.93  # kg m
+    N_rdot: float = -4.88  # kg m^2
+    K_pp: float = -0.130  # kg m^2 (Hall & Anstee 2011)
+
+    def __post_init__(self) -> None:
+        for name in (
+            "reference_length",
+            "reference_density",
+            "nose_length",
+            "mid_length",
+            "tail_length",
+            "nose_shape_exponent",
+            "diameter",
+            "fin_lift_slope",
+        ):
+            setattr(self, name, require_positive(f"HullCoefficients.{name}", getattr(self, name)))
+        for name in (
+            "nose_offset",
+            "tail_offset",
+            "surge_drag_coefficient",
+            "crossflow_drag_coefficient",
+            "body_lift_coefficient",
+            "fin_area",
+            "rudder_effectiveness",
+        ):
+            setattr(
+                self, name, require_non_negative(f"HullCoefficients.{name}", getattr(self, name))
+            )
+        self.tail_half_angle = require_in_range(
+            "HullCoefficients.tail_half_angle", self.tail_half_angle, 0.0, 1.5, "rad"
+        )
+        for name in ("body_lift_center", "fin_position"):
+            setattr(self, name, require_finite(f"HullCoefficients.{name}", getattr(self, name)))
+        for name in ("X_udot", "Y_vdot", "Z_wdot", "K_pdot", "M_qdot", "N_rdot", "K_pp"):
+            value = require_finite(f"HullCoefficients.{name}", getattr(self, name))
+            if value > 0.0:
+                raise ValueError(
+                    f"HullCoefficients.{name} must be in (-inf, 0] (SNAME sign), got {value!r}"
+                )
+            setattr(self, name, value)
+        for name in ("Y_rdot", "Z_qdot", "M_wdot", "N_vdot"):
+            setattr(self, name, require_finite(f"HullCoefficients.{name}", getattr(self, name)))
+
+
+@dataclass
+class ActuatorParams:
+    """Propeller and control fins of a vehicle, in physical units.
+
+    The fin pairs (a rudder pair for yaw, a stern-plane or elevator pair for pitch) sit
+    at the hull's fin position; their lift grows with the square of the surge speed (see
+    :mod:`tow_drake.hull`). Each deflection follows its command through a first-order
+    servo with saturated angle and rate; the thrust through a first-order lag with
+    saturated magnitude.
+
+    Attributes
+    ----------
+    has_propeller : bool
+        A towfish has none: its command port then has no thrust entry. Default True.
+    max_thrust : float
+        Largest forward thrust (N). Default 20e3, sized to tow the 200 m cable and
+        towfish at 2-3 m/s (the thesis gives no propeller data).
+    max_reverse_thrust : float
+        Largest astern thrust, as a positive number (N). Default 10e3.
+    thrust_time_constant : float
+        Time constant of the thrust response (s). Default 1.0.
+    max_fin_angle : float
+        Deflection limit of rudder and planes (rad). Default 0.4363 (25 deg).
+    max_fin_rate : float
+        Deflection rate limit (rad/s). Default 0.3491 (20 deg/s).
+    fin_time_constant : float
+        Servo time constant (s). Default 0.1.
+    """
+
+    has_propeller: bool = True
+    max_thrust: float = 20.0e3
+    max_reverse_thrust: float = 10.0e3
+    thrust_time_constant: float = 1.0
+    max_fin_angle: float = 0.4363
+    max_fin_rate: float = 0.3491
+    fin_time_constant: float = 0.1
+
+    def __post_init__(self) -> None:
+        self.max_thrust = require_non_negative("ActuatorParams.max_thrust", self.max_thrust, "N")
+        self.max_reverse_thrust = require_non_negative(
+            "ActuatorParams.max_reverse_thrust", self.max_reverse_thrust, "N"
+        )
+        self.thrust_time_constant = require_positive(
+            "ActuatorParams.thrust_time_constant", self.thrust_time_constant, "s"
+        )
+        self.max_fin_angle = require_in_range(
+            "ActuatorParams.max_fin_angle", self.max_fin_angle, 0.0, 1.0, "rad"
+        )
+        self.max_fin_rate = require_positive(
+            "ActuatorParams.max_fin_rate", self.max_fin_rate, "rad/s"
+        )
+        self.fin_time_constant = require_positive(
+            "ActuatorParams.fin_time_constant", self.fin_time_constant, "s"
+        )
+
+
+@dataclass
 class VehicleParams:
     """A 6-DOF marine vehicle (rigid body) in Fossen's form.
 
@@ -171,6 +363,17 @@ class VehicleParams:
     center_of_mass : list of float, length 3
         Centre of mass r_g in the body frame (forward, starboard, down) measured from the
         body origin (m).
+    displaced_volume : float or None
+        Volume of the hull when fully submerged (m^3). ``None`` means the volume of the
+        scaled reference hull (see :class:`HullCoefficients`). The buoyancy acts at the
+        hull's centre of buoyancy, on the hull axis (body z = 0) directly above the centre
+        of mass, so the vehicle trims level.
+    tow_point : list of float, length 3
+        Where the tow cable is attached, in the body frame from the body origin (m).
+    hull : HullCoefficients
+        The reference hull data scaled to this vehicle.
+    actuators : ActuatorParams
+        Propeller and fins.
     allow_inertia_triangle_violation : bool
         Accept principal moments that violate the triangle inequality (no rigid body has
         them). Default False. Only :meth:`towing_vehicle` sets it, to keep the thesis
@@ -183,6 +386,10 @@ class VehicleParams:
     mass: float = 416.0
     inertia: list[float] = field(default_factory=lambda: [28.64, 286.35, 301.47])
     center_of_mass: list[float] = field(default_factory=lambda: [1.0, 0.0, 0.12])
+    displaced_volume: float | None = 0.3856
+    tow_point: list[float] = field(default_factory=lambda: [1.33, 0.0, -0.24])
+    hull: HullCoefficients = field(default_factory=HullCoefficients)
+    actuators: ActuatorParams = field(default_factory=lambda: ActuatorParams(has_propeller=False))
     allow_inertia_triangle_violation: bool = False
 
     def __post_init__(self) -> None:
@@ -203,6 +410,19 @@ class VehicleParams:
             float(v)
             for v in require_vector("VehicleParams.center_of_mass", self.center_of_mass, 3, "m")
         ]
+        if self.displaced_volume is not None:
+            self.displaced_volume = require_positive(
+                "VehicleParams.displaced_volume", self.displaced_volume, "m^3"
+            )
+        self.tow_point = [
+            float(v) for v in require_vector("VehicleParams.tow_point", self.tow_point, 3, "m")
+        ]
+        if not isinstance(self.hull, HullCoefficients):
+            raise ValueError(f"VehicleParams.hull must be HullCoefficients, got {self.hull!r}")
+        if not isinstance(self.actuators, ActuatorParams):
+            raise ValueError(
+                f"VehicleParams.actuators must be ActuatorParams, got {self.actuators!r}"
+            )
 
     @classmethod
     def towing_vehicle(cls) -> "VehicleParams":
@@ -218,17 +438,31 @@ class VehicleParams:
             mass=6950.0,
             inertia=[397.04, 3969.8, 3069.1],
             center_of_mass=[0.0, 0.0, 0.2],
+            # 1 % reserve buoyancy in sea water (6950 kg x 1.01 / 1025 kg/m^3): the
+            # vehicle floats awash when stopped and is held at depth by its stern planes
+            displaced_volume=6.848,
+            # under the hull, 3.3 m aft of the centre of mass
+            tow_point=[-3.3, 0.0, 0.55],
+            actuators=ActuatorParams(has_propeller=True),
             allow_inertia_triangle_violation=True,
         )
 
     @classmethod
     def towfish(cls) -> "VehicleParams":
-        """The thesis's towfish, Table 1."""
+        """The thesis's towfish, Table 1.
+
+        The thesis gives no displacement: 0.3856 m^3 makes it 5 % heavy in sea water
+        (wet weight 204 N), so that it sinks when the cable slackens. The tow point is on
+        the back, 0.33 m ahead of the centre of mass, so the cable pull is stabilising.
+        """
         return cls(
             length=3.3,
             mass=416.0,
             inertia=[28.64, 286.35, 301.47],
             center_of_mass=[1.0, 0.0, 0.12],
+            displaced_volume=0.3856,
+            tow_point=[1.33, 0.0, -0.24],
+            actuators=ActuatorParams(has_propeller=False),
         )
 
 
