@@ -1,0 +1,170 @@
+"""Reference cases of issue 3 run through AncfCable, in both modes.
+
+Case 4: the 200 m pendulum's energy; case 5: steady towing in a 1 m/s current (statics and a
+dynamic run that settles); case 6: terminal sinking velocity; agreement of the two modes.
+"""
+
+import numpy as np
+import pytest
+from pydrake.systems.analysis import Simulator
+
+from tow_drake import CableParams, WaterParams
+from tow_drake.cable.system import AncfCable
+from tow_drake.towed_body import TowedBodyParams
+
+# Case 5 (issue 3): Cn = 1.2, Ct = 0.01, current 1 m/s, tow point fixed at the origin. The
+# references are in the plane of the flow; NED z is down, so "-72.563 m" is z = +72.563.
+CASE5_FREE_END = np.array([186.377, 0.0, 72.563])  # (m)
+CASE5_FREE_TOP_TENSION = 373.09  # (N)
+CASE5_BODY_END = np.array([113.075, 0.0, 157.239])  # (m)
+CASE5_BODY_TOP_TENSION = 3506.11  # (N)
+CASE5_END_TOLERANCE = 0.04  # (m) issue 3, 40 elements
+CASE5_TENSION_TOLERANCE = 0.1  # (N) the references are given to 0.01 N
+ENERGY_TOLERANCE_FRACTION = 2e-4  # of m g L / 2 (issue 3 case 4)
+
+
+def _case5_cable(time_step, with_body, num_elements=40):
+    params = CableParams(normal_drag_coefficient=1.2, tangential_drag_coefficient=0.01)
+    water = WaterParams(current=[1.0, 0.0, 0.0])
+    end_b = TowedBodyParams.reference_end_body(water) if with_body else "free"
+    cable = AncfCable(params, num_elements, water, time_step=time_step, end_b=end_b)
+    context = cable.CreateDefaultContext()
+    cable.GetInputPort("end_a_kinematics").FixValue(context, np.zeros(6))
+    return cable, context
+
+
+@pytest.mark.parametrize("time_step", [0.0, 0.05], ids=["continuous", "discrete"])
+@pytest.mark.parametrize("with_body", [False, True], ids=["no-end-body", "end-body"])
+def test_case5_static_towing(time_step, with_body):
+    cable, context = _case5_cable(time_step, with_body)
+    cable.solve_static(context)
+    end = cable.GetOutputPort("node_positions").Eval(context)[-3:]
+    top = np.linalg.norm(cable.GetOutputPort("end_a_force").Eval(context))
+    reference_end = CASE5_BODY_END if with_body else CASE5_FREE_END
+    reference_top = CASE5_BODY_TOP_TENSION if with_body else CASE5_FREE_TOP_TENSION
+    assert np.linalg.norm(end - reference_end) <= CASE5_END_TOLERANCE
+    assert top == pytest.approx(reference_top, abs=CASE5_TENSION_TOLERANCE)
+    if not with_body:
+        # Pode's critical angle: the cable is a straight line at 21.2727 deg.
+        nodes = cable.GetOutputPort("node_positions").Eval(context).reshape(-1, 3)
+        angles = np.degrees(np.arctan2(nodes[1:, 2], nodes[1:, 0]))
+        np.testing.assert_allclose(angles, 21.2727, atol=2e-3)
+    else:
+        # The force on the end body balances its wet weight and the drag of the current.
+        force_b = cable.GetOutputPort("end_b_force").Eval(context)
+        np.testing.assert_allclose(force_b, [-153.75, 0.0, -2894.0], atol=1e-3)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("with_body", [False, True], ids=["no-end-body", "end-body"])
+def test_case5_dynamic_run_settles_to_the_static_answer(with_body):
+    """From the equilibrium in a 0.97 m/s current, the current steps to 1 m/s.
+
+    The streaming cable relaxes with a time constant of order 150 s (drag-damped swing of a
+    200 m line), so the run is 900 s long at 0.2 s steps (the implicit step is stable at
+    any step; the slow mode is resolved).
+    """
+    cable, context = _case5_cable(0.2, with_body)
+    static_context = context.Clone()
+    cable.solve_static(static_context)
+    static_end = cable.GetOutputPort("node_positions").Eval(static_context)[-3:]
+    cable.GetInputPort("current").FixValue(context, [0.97, 0.0, 0.0])
+    cable.solve_static(context)
+    start = cable.GetOutputPort("node_positions").Eval(context)[-3:]
+    assert np.linalg.norm(start - static_end) > 2.0  # (m) a real perturbation
+    cable.GetInputPort("current").FixValue(context, [1.0, 0.0, 0.0])
+    Simulator(cable, context).AdvanceTo(900.0)
+    end = cable.GetOutputPort("node_positions").Eval(context)[-3:]
+    top = np.linalg.norm(cable.GetOutputPort("end_a_force").Eval(context))
+    reference_end = CASE5_BODY_END if with_body else CASE5_FREE_END
+    reference_top = CASE5_BODY_TOP_TENSION if with_body else CASE5_FREE_TOP_TENSION
+    assert np.linalg.norm(end - reference_end) <= CASE5_END_TOLERANCE
+    assert np.linalg.norm(end - static_end) <= 0.02  # (m) still creeping by ~1 cm/100 s
+    assert top == pytest.approx(reference_top, abs=1.0)
+
+
+def _pendulum(time_step, num_elements):
+    params = CableParams()
+    cable = AncfCable(
+        params,
+        num_elements,
+        WaterParams.air(),
+        time_step=time_step,
+        end_b="free",
+        spectral_radius=1.0,
+    )
+    context = cable.CreateDefaultContext()
+    cable.GetInputPort("end_a_kinematics").FixValue(context, np.zeros(6))
+    cable.set_straight(context, [0.0, 0.0, 0.0], [params.length, 0.0, 0.0])
+    scale = params.mass_per_length * params.length * 9.81 * params.length / 2.0  # m g L / 2
+    return cable, context, scale
+
+
+def _worst_energy_error(cable, context, simulator, duration=8.0, samples=80):
+    initial = cable.mechanical_energy(context)["total"]
+    worst = 0.0
+    for time in np.linspace(duration / samples, duration, samples):
+        simulator.AdvanceTo(time)
+        worst = max(worst, abs(cable.mechanical_energy(context)["total"] - initial))
+    return worst
+
+
+def test_case4_pendulum_energy_discrete():
+    """Released horizontal, in air, no damping: energy to 0.02 % of m g L / 2 over 8 s.
+
+    Generalized-alpha with rho_inf = 1 conserves energy exactly only for linear problems;
+    here its error falls as h^3 (0.22 % at 10 ms, 0.026 % at 5 ms, 0.006 % at 2.5 ms):
+    the free end whips at 200 m/s near the bottom of the swing.
+    """
+    cable, context, scale = _pendulum(0.0025, 20)
+    simulator = Simulator(cable, context)
+    worst = _worst_energy_error(cable, context, simulator)
+    assert worst <= ENERGY_TOLERANCE_FRACTION * scale
+
+
+@pytest.mark.slow
+def test_case4_pendulum_energy_continuous():
+    """The same with Drake's error-controlled RK3 (10 elements, to keep the test short)."""
+    cable, context, scale = _pendulum(0.0, 10)
+    simulator = Simulator(cable, context)
+    simulator.get_mutable_integrator().set_target_accuracy(1e-3)
+    worst = _worst_energy_error(cable, context, simulator)
+    assert worst <= ENERGY_TOLERANCE_FRACTION * scale
+
+
+@pytest.mark.parametrize("time_step", [0.0, 0.05], ids=["continuous", "discrete"])
+def test_case6_terminal_sinking_velocity(time_step):
+    """A horizontal cable, both ends free, sinks in still water at sqrt(2 w / (rho d Cn))."""
+    params = CableParams()
+    water = WaterParams()
+    cable = AncfCable(params, 4, water, time_step=time_step, end_a="free", end_b="free")
+    context = cable.CreateDefaultContext()
+    cable.set_straight(context, [0.0, 0.0, 0.0], [params.length, 0.0, 0.0])
+    simulator = Simulator(cable, context)
+    simulator.AdvanceTo(5.0)  # the time constant v_t / g' is ~0.1 s
+    weight = params.wet_weight_per_length(water)
+    terminal = np.sqrt(2.0 * weight / (water.density * params.diameter * 1.5))
+    velocities = cable.GetOutputPort("node_velocities").Eval(context).reshape(-1, 3)
+    np.testing.assert_allclose(velocities[:, 2], terminal, rtol=1e-5)
+    np.testing.assert_allclose(velocities[:, :2], 0.0, atol=1e-4)  # (m/s) RK3 noise
+
+
+@pytest.mark.parametrize("time_step", [0.005, 0.02], ids=["5ms", "20ms"])
+def test_modes_agree_on_a_towing_transient(time_step):
+    """Case 5 cable released straight at 45 deg: node positions after 2 s, both modes.
+
+    Agreement within 2 mm (the end moves by some 10 m); the top force differs by the
+    axial ringing that the continuous run keeps and rho_inf = 0.8 damps, so it is compared
+    in the static tests instead.
+    """
+    positions = []
+    for step in (0.0, time_step):
+        cable, context = _case5_cable(step, with_body=False, num_elements=10)
+        angle = np.radians(45.0)
+        cable.set_straight(context, [0, 0, 0], 200.0 * np.array([np.cos(angle), 0, np.sin(angle)]))
+        simulator = Simulator(cable, context)
+        if step == 0.0:
+            simulator.get_mutable_integrator().set_target_accuracy(1e-5)
+        simulator.AdvanceTo(2.0)
+        positions.append(cable.GetOutputPort("node_positions").Eval(context))
+    assert np.abs(positions[1] - positions[0]).max() <= 0.002
