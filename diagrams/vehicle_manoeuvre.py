@@ -1,0 +1,213 @@
+"""The towing vehicle alone: trimmed straight run at depth, then a turn and a depth change.
+
+Builds a Diagram (actuator command schedule -> MarineVehicle), simulates it with Drake's
+Simulator, logs with LogVectorOutput, and writes into ``--output-dir``:
+
+- ``manoeuvre.png``: track, depth, Euler angles (deg), velocities and actuators;
+- ``animation.html``: a Meshcat recording (open it in a browser);
+- ``summary.txt``: trim, turning diameter and settled values.
+
+Run ``python diagrams/vehicle_manoeuvre.py --duration 5`` for a short check.
+"""
+
+import argparse
+import sys
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+from pydrake.systems.analysis import ResetIntegratorFromFlags, Simulator
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import (
+    LogVectorOutput,
+    TrajectorySource,
+)
+from pydrake.trajectories import PiecewisePolynomial
+from scipy.optimize import fsolve
+
+from tow_drake import MarineVehicle, VehicleParams, WaterParams, load_params
+from tow_drake.animation import MeshcatRecorder
+from tow_drake.output import atomic_output_dir
+from tow_drake.simulation import run_with_progress
+from tow_drake.vehicle import rotation_matrix
+
+
+def trim_straight_run(vehicle, speed: float, depth: float):
+    """Thrust (N), stern plane (rad), pitch (rad), heave velocity (m/s) of a level run."""
+    context = vehicle.CreateDefaultContext()
+    command_port = vehicle.GetInputPort("actuator_command")
+
+    def residual(unknowns):
+        thrust, plane, theta, w = unknowns
+        vehicle.set_state(
+            context,
+            [0, 0, depth, 0, theta, 0],
+            [speed * np.cos(theta), 0, w, 0, 0, 0],
+            [thrust, 0.0, plane],
+        )
+        command_port.FixValue(context, [thrust, 0.0, plane])
+        xdot = vehicle.EvalTimeDerivatives(context).CopyToVector()
+        return [xdot[6], xdot[8], xdot[10], xdot[2]]
+
+    solution, _, converged, message = fsolve(
+        residual, [400.0, 0.0, 0.0, 0.0], xtol=1e-12, full_output=True
+    )
+    if converged != 1:
+        raise RuntimeError(f"no trim at {speed} m/s and {depth} m depth: {message}")
+    return solution
+
+
+def build_and_run(args) -> dict:
+    water = WaterParams()
+    params = (
+        load_params(
+            VehicleParams, filename=args.vehicle_yaml, defaults=VehicleParams.towing_vehicle()
+        )
+        if args.vehicle_yaml
+        else VehicleParams.towing_vehicle()
+    )
+    vehicle = MarineVehicle(params, water)
+    thrust, plane, theta, w = trim_straight_run(vehicle, args.speed, args.depth)
+
+    # command schedule: trim, then rudder to port-turn at t_turn, stern plane nudge later
+    t_turn = min(10.0, 0.2 * args.duration)
+    times = np.array([0.0, t_turn, t_turn + 1e-3, args.duration])
+    rudder = np.array([0.0, 0.0, args.rudder, args.rudder])
+    commands = np.vstack([np.full(4, thrust), rudder, np.full(4, plane)])
+    schedule = PiecewisePolynomial.FirstOrderHold(times, commands)
+
+    builder = DiagramBuilder()
+    builder.AddSystem(vehicle)
+    source = builder.AddSystem(TrajectorySource(schedule))
+    builder.Connect(source.get_output_port(), vehicle.GetInputPort("actuator_command"))
+    period = args.duration / 600
+    state_log = LogVectorOutput(vehicle.GetOutputPort("state"), builder, period)
+    actuator_log = LogVectorOutput(vehicle.GetOutputPort("actuator_state"), builder, period)
+    diagram = builder.Build()
+    diagram.set_name("vehicle_manoeuvre")
+
+    simulator = Simulator(diagram)
+    context = simulator.get_mutable_context()
+    vehicle.set_state(
+        vehicle.GetMyMutableContextFromRoot(context),
+        [0, 0, args.depth, 0, theta, 0],
+        [args.speed * np.cos(theta), 0, w, 0, 0, 0],
+        [thrust, 0.0, plane],
+    )
+    ResetIntegratorFromFlags(simulator, "runge_kutta3", 0.5)
+    simulator.get_mutable_integrator().set_target_accuracy(1e-6)
+    wall = run_with_progress(simulator, args.duration, label="vehicle manoeuvre")
+    states = state_log.FindLog(context)
+    actuators = actuator_log.FindLog(context)
+    return dict(
+        params=params,
+        trim=(thrust, plane, theta, w),
+        t=states.sample_times(),
+        x=states.data(),
+        actuators=actuators.data(),
+        wall=wall,
+        t_turn=t_turn,
+        diagram=diagram,
+    )
+
+
+def plot(result: dict, path: Path) -> None:
+    t, x, acts = result["t"], result["x"], result["actuators"]
+    fig, axes = plt.subplots(3, 2, figsize=(11, 10))
+    ax = axes[0, 0]
+    ax.plot(x[1], x[0])
+    ax.set(xlabel="east y (m)", ylabel="north x (m)", title="track", aspect="equal")
+    ax = axes[0, 1]
+    ax.plot(t, x[2])
+    ax.invert_yaxis()
+    ax.set(xlabel="time (s)", ylabel="depth z (m)", title="depth")
+    ax = axes[1, 0]
+    for i, name in zip((3, 4, 5), ("roll", "pitch", "yaw"), strict=True):
+        ax.plot(t, np.degrees(x[i]), label=name)
+    ax.set(xlabel="time (s)", ylabel="angle (deg)", title="Euler angles")
+    ax.legend()
+    ax = axes[1, 1]
+    for i, name in zip((6, 7, 8), ("u", "v", "w"), strict=True):
+        ax.plot(t, x[i], label=name)
+    ax.set(xlabel="time (s)", ylabel="velocity (m/s)", title="body velocities")
+    ax.legend()
+    ax = axes[2, 0]
+    ax.plot(t, acts[0] / 1e3)
+    ax.set(xlabel="time (s)", ylabel="thrust (kN)", title="propeller")
+    ax = axes[2, 1]
+    ax.plot(t, np.degrees(acts[1]), label="rudder")
+    ax.plot(t, np.degrees(acts[2]), label="stern plane")
+    ax.set(xlabel="time (s)", ylabel="deflection (deg)", title="fins")
+    ax.legend()
+    for a in axes.flat:
+        a.grid(True, alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def animate(result: dict, path: Path) -> None:
+    params = result["params"]
+    x = result["x"]
+    t = result["t"]
+    recorder = MeshcatRecorder()
+    recorder.add_water_surface(size=max(200.0, 2 * np.ptp(x[0]) + 50))
+    recorder.add_hull("towing_vehicle", params.length, 0.143 * params.length)
+    recorder.start()
+    for k in range(0, len(t), max(1, len(t) // 300)):
+        recorder.set_pose(
+            "towing_vehicle", t[k], x[:3, k], rotation_matrix(x[3, k], x[4, k], x[5, k])
+        )
+    recorder.save(path)
+
+
+def summarise(result: dict) -> str:
+    t, x = result["t"], result["x"]
+    thrust, plane, theta, w = result["trim"]
+    lines = [
+        f"trim at {np.hypot(x[6, 0], x[8, 0]):.3f} m/s: thrust {thrust:.1f} N, stern plane "
+        f"{np.degrees(plane):.3f} deg, pitch {np.degrees(theta):.3f} deg, w {w:.4f} m/s",
+        f"simulated {t[-1]:.1f} s in {result['wall']:.2f} s wall "
+        f"({t[-1] / result['wall']:.1f}x real time)",
+    ]
+    turning = t > result["t_turn"] + 0.5 * (t[-1] - result["t_turn"])
+    if np.any(turning) and abs(x[11, -1]) > 1e-6:
+        speed = np.hypot(x[6, -1], x[7, -1])
+        diameter = 2 * speed / abs(x[11, -1])
+        lines.append(
+            f"steady turn: yaw rate {np.degrees(x[11, -1]):.3f} deg/s, speed {speed:.3f} m/s, "
+            f"turning diameter {diameter:.1f} m = {diameter / result['params'].length:.2f} L"
+        )
+    return "\n".join(lines) + "\n"
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--duration", type=float, default=120.0, help="simulated time (s)")
+    parser.add_argument("--speed", type=float, default=2.0, help="trim speed (m/s)")
+    parser.add_argument("--depth", type=float, default=5.0, help="running depth (m)")
+    parser.add_argument("--rudder", type=float, default=0.15, help="rudder step (rad)")
+    parser.add_argument("--vehicle-yaml", type=Path, default=None, help="VehicleParams YAML")
+    parser.add_argument(
+        "--output-dir", type=Path, default=Path("output/vehicle_manoeuvre"), help="results"
+    )
+    parser.add_argument("--no-animation", action="store_true", help="skip the Meshcat HTML")
+    args = parser.parse_args(argv)
+    if args.duration <= 0:
+        parser.error(f"--duration must be in (0, inf) s, got {args.duration}")
+    result = build_and_run(args)
+    with atomic_output_dir(args.output_dir) as scratch:
+        plot(result, scratch / "manoeuvre.png")
+        if not args.no_animation:
+            animate(result, scratch / "animation.html")
+        (scratch / "summary.txt").write_text(summarise(result))
+    sys.stdout.write(summarise(result))
+    sys.stdout.write(f"results in {args.output_dir}/\n")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
