@@ -113,6 +113,7 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 import scipy.linalg
 from numpy.lib.stride_tricks import as_strided
@@ -318,6 +319,132 @@ def symmetric_to_general_banded(lower_form: np.ndarray) -> np.ndarray:
     return general
 
 
+@numba.njit(cache=True, fastmath={"contract", "reassoc", "arcp", "afn", "nsz"})
+def _force_kernel(
+    q: np.ndarray,
+    v: np.ndarray,
+    current: np.ndarray,
+    out: np.ndarray,
+    base_force: np.ndarray,
+    ds_a: np.ndarray,
+    axial_operator: np.ndarray,
+    weights_a: np.ndarray,
+    ds_b: np.ndarray,
+    dds_b: np.ndarray,
+    weights_b: np.ndarray,
+    s_l: np.ndarray,
+    ds_l: np.ndarray,
+    weights_l: np.ndarray,
+    coefficients: np.ndarray,
+    with_velocity: bool,
+    with_drag: bool,
+) -> None:  # pragma: no cover - compiled
+    """Generalized force of all elements (the one implementation of the force physics).
+
+    ``coefficients`` = [EA, c_a, EI, 0.5 rho d Cn, 0.5 rho pi d Ct]. ``axial_operator``
+    is A^T (the assumed-strain operator, transposed). ``out`` = ``base_force`` + the sum
+    of -int S'^T N t - int (S'^T dW/dr' + S''^T dW/dr'') + int S^T |r'| f_d.
+    """
+    ea, c_axial, ei, c_normal, c_tangential = (
+        coefficients[0],
+        coefficients[1],
+        coefficients[2],
+        coefficients[3],
+        coefficients[4],
+    )
+    num_elements = q.size // 6 - 1
+    ga, gb, gl = weights_a.size, weights_b.size, weights_l.size
+    out[:] = base_force
+    a = np.empty(3)
+    a_dot = np.empty(3)
+    b = np.empty(3)
+    t = np.empty((ga, 3))
+    strain = np.empty(ga)
+    strain_rate = np.empty(ga)
+    for e in range(num_elements):
+        base = 6 * e
+        # Axial: N_h = EA (A eps)_h + c_a (A eps_dot)_h, density -w_h N_h t_h on r'.
+        for g in range(ga):
+            for c in range(3):
+                acc = 0.0
+                acc_dot = 0.0
+                for k in range(4):
+                    acc += ds_a[g, k] * q[base + 3 * k + c]
+                    acc_dot += ds_a[g, k] * v[base + 3 * k + c]
+                a[c] = acc
+                a_dot[c] = acc_dot
+            norm = np.sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2])
+            rate = 0.0
+            for c in range(3):
+                t[g, c] = a[c] / norm
+                rate += t[g, c] * a_dot[c]
+            strain[g] = norm - 1.0
+            strain_rate[g] = rate
+        for h in range(ga):
+            assumed = 0.0
+            assumed_rate = 0.0
+            for g in range(ga):
+                assumed += strain[g] * axial_operator[g, h]
+                assumed_rate += strain_rate[g] * axial_operator[g, h]
+            axial_force = ea * assumed
+            if with_velocity:
+                axial_force += c_axial * assumed_rate
+            scale = weights_a[h] * axial_force
+            for k in range(4):
+                factor = scale * ds_a[h, k]
+                for c in range(3):
+                    out[base + 3 * k + c] -= factor * t[h, c]
+        # Bending: W = EI / 2 (A B - C^2) / A^3, A = a.a, B = b.b, C = a.b.
+        if ei != 0.0:
+            for g in range(gb):
+                for c in range(3):
+                    acc_a = 0.0
+                    acc_b = 0.0
+                    for k in range(4):
+                        acc_a += ds_b[g, k] * q[base + 3 * k + c]
+                        acc_b += dds_b[g, k] * q[base + 3 * k + c]
+                    a[c] = acc_a
+                    b[c] = acc_b
+                big_a = a[0] * a[0] + a[1] * a[1] + a[2] * a[2]
+                big_b = b[0] * b[0] + b[1] * b[1] + b[2] * b[2]
+                big_c = a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+                inv_a = 1.0 / big_a
+                inv_a3 = inv_a * inv_a * inv_a
+                weight = weights_b[g] * ei
+                # dW/da = EI (B / A^3 - 3 g / A^4) a - EI C / A^3 b; dW/db = EI (b - C a / A) / A^2
+                coef_aa = weight * inv_a3 * (3.0 * big_c * big_c * inv_a - 2.0 * big_b)
+                coef_ab = -weight * big_c * inv_a3
+                coef_bb = weight * inv_a * inv_a
+                for c in range(3):
+                    dw_da = coef_aa * a[c] + coef_ab * b[c]
+                    dw_db = coef_ab * a[c] + coef_bb * b[c]
+                    for k in range(4):
+                        out[base + 3 * k + c] -= ds_b[g, k] * dw_da + dds_b[g, k] * dw_db
+        # Drag on the velocity relative to the current, per unit deformed length.
+        if with_drag:
+            for g in range(gl):
+                for c in range(3):
+                    acc = 0.0
+                    acc_v = 0.0
+                    for k in range(4):
+                        acc += ds_l[g, k] * q[base + 3 * k + c]
+                        acc_v += s_l[g, k] * v[base + 3 * k + c]
+                    a[c] = acc
+                    a_dot[c] = acc_v - current[c]  # relative velocity
+                norm = np.sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2])
+                along = (a[0] * a_dot[0] + a[1] * a_dot[1] + a[2] * a_dot[2]) / norm
+                normal_sq = 0.0
+                for c in range(3):
+                    b[c] = a_dot[c] - along * a[c] / norm  # normal relative velocity
+                    normal_sq += b[c] * b[c]
+                normal_factor = -c_normal * norm * np.sqrt(normal_sq) * weights_l[g]
+                tangential_factor = -c_tangential * norm * abs(along) * along * weights_l[g] / norm
+                for c in range(3):
+                    density = normal_factor * b[c] + tangential_factor * a[c]
+                    for k in range(4):
+                        out[base + 3 * k + c] += s_l[g, k] * density
+
+
 class AncfCableModel:
     """The ANCF cable: constant matrices, generalized forces and their tangents.
 
@@ -440,16 +567,6 @@ class AncfCableModel:
         self._interp_q = np.vstack([ds_a, ds_b, dds_b, ds_l])  # (ga + 2 gb + gl, 4)
         self._interp_v = np.vstack([s_l, ds_a])  # (gl + ga, 4)
         self._slice_load = slice(ga + 2 * gb, ga + 2 * gb + gl)
-        # Projection of point forces to element forces: columns match the stacked
-        # densities [axial (ga), bending wrt r' (gb), wrt r'' (gb), load (gl)].
-        self._project = np.vstack(
-            [
-                ds_a * self._weights_a[:, None],
-                ds_b * self._weights_b[:, None],
-                dds_b * self._weights_b[:, None],
-                s_l * self._weights_l[:, None],
-            ]
-        ).T.copy()  # (4, ga + 2 gb + gl)
 
         # Work arrays.
         self._q_buffer = np.zeros(self.num_coordinates)
@@ -458,8 +575,6 @@ class AncfCableModel:
         self._v_elements = self._element_view(self._v_buffer)
         self._q_points = np.zeros((n, ga + 2 * gb + gl, 3))
         self._v_points = np.zeros((n, gl + ga, 3))
-        self._densities = np.zeros((n, ga + 2 * gb + gl, 3))
-        self._element_forces = np.zeros((n, 4, 3))
 
         # Index maps for banded assembly of element matrices (local (m, p) -> band row).
         m_idx, p_idx = np.meshgrid(np.arange(12), np.arange(12), indexing="ij")
@@ -486,6 +601,27 @@ class AncfCableModel:
         gravity = np.zeros((n, 4, 3))
         gravity[:, :, 2] = gravity_element
         self.gravity_force = self._scatter(gravity)
+        self._with_drag = self.water.density != 0.0
+        self._kernel_shapes = (
+            np.ascontiguousarray(ds_a),
+            self._strain_operator_T,
+            self._weights_a,
+            np.ascontiguousarray(ds_b),
+            np.ascontiguousarray(dds_b),
+            self._weights_b,
+            np.ascontiguousarray(s_l),
+            np.ascontiguousarray(ds_l),
+            self._weights_l,
+        )
+        self._kernel_coefficients = np.array(
+            [
+                self.axial_stiffness,
+                self.axial_damping,
+                self.bending_stiffness,
+                self._normal_drag,
+                self._tangential_drag,
+            ]
+        )
         if added_mass == "isotropic" or (
             added_mass == "normal" and self.added_mass_per_length == 0
         ):
@@ -609,21 +745,50 @@ class AncfCableModel:
         -------
         ndarray, shape (N,)
         """
-        self._load_inputs(q, v)
-        self._fill_densities(current, with_velocity=True)
-        np.matmul(self._project, self._densities, out=self._element_forces)
-        out = self._scatter(self._element_forces, out)
-        out += self.gravity_force
+        if out is None:
+            out = np.empty(self.num_coordinates)
+        q = self._checked(q, "q")
+        v = self._checked(v, "v")
+        u = self.current if current is None else np.asarray(current, dtype=float)
+        _force_kernel(
+            q,
+            v,
+            u,
+            out,
+            self.gravity_force,
+            *self._kernel_shapes,
+            self._kernel_coefficients,
+            True,
+            self._with_drag,
+        )
         if self.bending_damping:
             out -= self._bending_damping_times(v)
         return out
 
+    def _checked(self, x: np.ndarray, name: str) -> np.ndarray:
+        x = np.ascontiguousarray(x, dtype=float)
+        if x.shape != (self.num_coordinates,):
+            raise ValueError(
+                f"{name} must have shape ({self.num_coordinates},) [6 (n + 1)], got {x.shape}"
+            )
+        return x
+
     def elastic_force(self, q: np.ndarray) -> np.ndarray:
         """Generalized elastic force -dU/dq (N), shape (N,)."""
-        self._load_inputs(q, None)
-        self._fill_densities(None, with_velocity=False, elastic_only=True)
-        np.matmul(self._project, self._densities, out=self._element_forces)
-        return self._scatter(self._element_forces)
+        out = np.empty(self.num_coordinates)
+        zeros = np.zeros(self.num_coordinates)
+        _force_kernel(
+            self._checked(q, "q"),
+            zeros,
+            self.current,
+            out,
+            zeros,
+            *self._kernel_shapes,
+            self._kernel_coefficients,
+            False,
+            False,
+        )
+        return out
 
     def static_force(self, q: np.ndarray, current: np.ndarray | None = None) -> np.ndarray:
         """Generalized force on a still cable (v = 0) in the current (N), shape (N,)."""
@@ -631,62 +796,6 @@ class AncfCableModel:
 
     def _bending_damping_times(self, v: np.ndarray) -> np.ndarray:
         return (self._bending_damping_scalar @ np.reshape(v, (-1, 3))).ravel()
-
-    def _fill_densities(
-        self, current: np.ndarray | None, *, with_velocity: bool, elastic_only: bool = False
-    ) -> None:
-        """Write the stacked force densities (negated virtual-work integrands)."""
-        ga, gb = self._num_axial_points, self._num_bending_points
-        points = self._q_points
-        dens = self._densities
-        # Axial: density on r' is -N t, N = EA eps + c_a eps_dot.
-        a = points[:, :ga]
-        a_norm = np.sqrt(np.einsum("egc,egc->eg", a, a))
-        t = a / a_norm[..., None]
-        axial_force = self.axial_stiffness * ((a_norm - 1.0) @ self._strain_operator_T)
-        if with_velocity and self.axial_damping:
-            a_dot = self._v_points[:, self._num_load_points :]
-            eps_dot = np.einsum("egc,egc->eg", t, a_dot)
-            axial_force = axial_force + self.axial_damping * (eps_dot @ self._strain_operator_T)
-        np.multiply(t, -axial_force[..., None], out=dens[:, :ga])
-        # Bending: W = EI / 2 f, f = (A B - C^2) / A^3 with A = a.a, B = b.b, C = a.b.
-        if self.bending_stiffness:
-            ab_ = points[:, ga : ga + gb]
-            bb_ = points[:, ga + gb : ga + 2 * gb]
-            A = np.einsum("egc,egc->eg", ab_, ab_)
-            B = np.einsum("egc,egc->eg", bb_, bb_)
-            C = np.einsum("egc,egc->eg", ab_, bb_)
-            A3 = A**3
-            g = A * B - C * C
-            half_ei = 0.5 * self.bending_stiffness
-            coef_a_a = half_ei * (2.0 * B / A3 - 6.0 * g / (A3 * A))
-            coef_a_b = half_ei * (-2.0 * C / A3)
-            coef_b_b = half_ei * (2.0 * A / A3)
-            # density = -(dW/da), -(dW/db)
-            dens[:, ga : ga + gb] = -(coef_a_a[..., None] * ab_ + coef_a_b[..., None] * bb_)
-            dens[:, ga + gb : ga + 2 * gb] = -(
-                coef_a_b[..., None] * ab_ + coef_b_b[..., None] * bb_
-            )
-        else:
-            dens[:, ga : ga + 2 * gb] = 0.0
-        # Drag: density on r is |r'| f_d.
-        load = dens[:, self._slice_load]
-        if elastic_only or self.water.density == 0.0:
-            load[...] = 0.0
-            return
-        a = points[:, self._slice_load]
-        a_norm = np.sqrt(np.einsum("egc,egc->eg", a, a))
-        t = a / a_norm[..., None]
-        u = self.current if current is None else np.asarray(current, dtype=float)
-        if with_velocity:
-            v_rel = self._v_points[:, : self._num_load_points] - u
-        else:
-            v_rel = np.broadcast_to(-u, t.shape)
-        s = np.einsum("egc,egc->eg", v_rel, t)
-        v_n = v_rel - s[..., None] * t
-        v_n_norm = np.sqrt(np.einsum("egc,egc->eg", v_n, v_n))
-        np.multiply(v_n, (-self._normal_drag * a_norm * v_n_norm)[..., None], out=load)
-        load -= (self._tangential_drag * a_norm * np.abs(s) * s)[..., None] * t
 
     # ------------------------------------------------------------------ tangents
     def stiffness_banded(
