@@ -20,8 +20,6 @@ Run ``python diagrams/ship_roll_waves.py --duration 20`` for a short run.
 import argparse
 import json
 import math
-import shutil
-import tempfile
 from pathlib import Path
 
 import matplotlib
@@ -30,13 +28,16 @@ matplotlib.use("Agg")
 
 import matplotlib.pyplot as plt
 import numpy as np
-from pydrake.geometry import Box, Rgba, StartMeshcat
-from pydrake.math import RigidTransform, RotationMatrix
+from pydrake.geometry import Rgba
+from pydrake.math import RotationMatrix
 from pydrake.systems.analysis import ResetIntegratorFromFlags, Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput
 
+from tow_drake.animation import MeshcatRecorder
+from tow_drake.output import atomic_output_dir
 from tow_drake.ship_roll import ShipParams, ShipRoll, linear_state_space, roll_coefficients
+from tow_drake.simulation import run_with_progress
 from tow_drake.waves import IrregularSeaParams, RegularWaveParams, WaveField, WaveLoadSource
 
 LOG_PERIOD = 0.1  # s
@@ -48,7 +49,7 @@ WATER_HALF_WIDTH = 300.0  # m, across the wave direction shown
 WATER_LENGTH = 500.0  # m
 
 
-def simulate_sea(wave_field: WaveField, ship: ShipParams, duration: float) -> dict:
+def simulate_sea(wave_field: WaveField, ship: ShipParams, duration: float, label: str) -> dict:
     """Simulate wave -> roll for both model variants; return the logs as arrays."""
     builder = DiagramBuilder()
     source = builder.AddSystem(WaveLoadSource(wave_field, ship))
@@ -66,7 +67,7 @@ def simulate_sea(wave_field: WaveField, ship: ShipParams, duration: float) -> di
     # fifth-order error-controlled Runge-Kutta: ~35x fewer steps than the default RK3 here
     ResetIntegratorFromFlags(simulator, "runge_kutta5", LOG_PERIOD)
     simulator.get_mutable_integrator().set_target_accuracy(1e-8)
-    simulator.AdvanceTo(duration)
+    run_with_progress(simulator, duration, label=label)
     context = simulator.get_context()
     result = {
         "time": elevation_logger.FindLog(context).sample_times(),
@@ -109,47 +110,35 @@ def analytic_regular_amplitude(moment_amplitude: float, frequency: float, ship: 
 def write_animation(
     wave_field: WaveField, result: dict, ship: ShipParams, duration: float, path: Path
 ) -> None:
-    """Record a box hull rolling on wave-surface strips in Meshcat; write StaticHtml.
+    """Record a box hull rolling on wave-surface strips with Meshcat; write the HTML.
 
-    Display frame: Drake's z up (x forward, y port, z up) from NED (x forward, y starboard,
-    z down): y_display = -y, z_display = -z; a roll phi about x keeps its sign.
+    Poses are given in NED (the recorder converts to Drake's z-up display). The hull box
+    rolls about the centre of gravity G, KG - d above the calm waterline; the water is a
+    row of thin strips across the wave direction, each at the local elevation.
     """
-    meshcat = StartMeshcat()
-    meshcat.Delete()
-    meshcat.SetObject("/hull/box", Box(ship.length, ship.breadth, HULL_DEPTH), HULL_RGBA)
-    # box centre relative to G (display z up): keel is KG below G
-    meshcat.SetTransform(
-        "/hull/box",
-        RigidTransform([0.0, 0.0, HULL_DEPTH / 2.0 - ship.vertical_center_of_gravity]),
-    )
+    recorder = MeshcatRecorder(frames_per_second=10.0)
+    recorder.add_box("hull", (ship.length, ship.breadth, HULL_DEPTH), HULL_RGBA)
     strip_width = 2.0 * WATER_HALF_WIDTH / NUM_WATER_STRIPS
-    strip_y = np.linspace(
+    strip_east = np.linspace(
         -WATER_HALF_WIDTH + strip_width / 2, WATER_HALF_WIDTH - strip_width / 2, NUM_WATER_STRIPS
     )
     for index in range(NUM_WATER_STRIPS):
-        meshcat.SetObject(f"/water/strip_{index}", Box(WATER_LENGTH, strip_width, 0.5), WATER_RGBA)
-    frames_per_second = 10.0
-    frame_times = np.arange(0.0, duration, 1.0 / frames_per_second)
+        recorder.add_box(f"water/strip_{index}", (WATER_LENGTH, strip_width, 0.5), WATER_RGBA)
+    frame_times = np.arange(0.0, duration, 0.1)
     roll = np.interp(frame_times, result["time"], result["roll_nonlinear"])
-    height_of_g = ship.vertical_center_of_gravity - ship.draft  # above the calm waterline (m)
-    # elevation of each strip: body y (starboard) = -display y
-    elevations = np.stack([wave_field.elevation(frame_times, 0.0, -y) for y in strip_y], axis=1)
-    meshcat.StartRecording(frames_per_second, set_visualizations_while_recording=False)
+    p_WG = np.array([0.0, 0.0, -(ship.vertical_center_of_gravity - ship.draft)])  # NED (m)
+    p_GBox_B = np.array([0.0, 0.0, ship.vertical_center_of_gravity - HULL_DEPTH / 2.0])
+    # the ship is at rest heading north: body y (starboard) is east
+    elevations = np.stack([wave_field.elevation(frame_times, 0.0, y) for y in strip_east], axis=1)
+    recorder.start()
     for frame, time in enumerate(frame_times):
-        meshcat.SetTransform(
-            "/hull",
-            RigidTransform(RotationMatrix.MakeXRotation(roll[frame]), [0.0, 0.0, height_of_g]),
-            time_in_recording=float(time),
-        )
-        for index, y in enumerate(strip_y):
-            meshcat.SetTransform(
-                f"/water/strip_{index}",
-                RigidTransform([0.0, y, elevations[frame, index] - 0.25]),
-                time_in_recording=float(time),
+        R_WB = RotationMatrix.MakeXRotation(roll[frame]).matrix()
+        recorder.set_pose("hull", time, p_WG + R_WB @ p_GBox_B, R_WB)
+        for index, east in enumerate(strip_east):
+            recorder.set_pose(
+                f"water/strip_{index}", time, [0.0, east, 0.25 - elevations[frame, index]]
             )
-    meshcat.StopRecording()
-    meshcat.PublishRecording()
-    path.write_text(meshcat.StaticHtml(), encoding="utf-8")
+    recorder.save(path)
 
 
 def run(duration: float, output_dir: Path, seed: int, animate: bool = True) -> dict:
@@ -160,8 +149,8 @@ def run(duration: float, output_dir: Path, seed: int, animate: bool = True) -> d
     regular_field = WaveField.regular(regular_params)
     jonswap_params = IrregularSeaParams(seed=seed)
     jonswap_field = WaveField.irregular(jonswap_params)
-    regular = simulate_sea(regular_field, ship, duration)
-    jonswap = simulate_sea(jonswap_field, ship, duration)
+    regular = simulate_sea(regular_field, ship, duration, "regular wave")
+    jonswap = simulate_sea(jonswap_field, ship, duration, "JONSWAP sea")
 
     moment_amplitude = float(np.max(np.abs(regular["roll_moment"])))
     frequency = regular_params.frequency()
@@ -200,33 +189,23 @@ def run(duration: float, output_dir: Path, seed: int, animate: bool = True) -> d
         "duration_s": duration,
     }
 
-    output_dir = Path(output_dir)
-    output_dir.parent.mkdir(parents=True, exist_ok=True)
-    staging = Path(tempfile.mkdtemp(prefix=f".{output_dir.name}.", dir=output_dir.parent))
-    try:
+    with atomic_output_dir(output_dir) as scratch:
         plot_sea(
             regular,
             "Regular wave, H 5.5 m, 288 m (thesis Table 1), beam sea",
-            staging / "regular_wave.png",
+            scratch / "regular_wave.png",
         )
         plot_sea(
             jonswap,
             f"JONSWAP Hs {jonswap_params.spectrum.significant_height} m, "
             f"Tp {jonswap_params.spectrum.peak_period} s, beam sea",
-            staging / "jonswap.png",
+            scratch / "jonswap.png",
         )
         if animate:
             write_animation(
-                regular_field, regular, ship, min(duration, 60.0), staging / "animation.html"
+                regular_field, regular, ship, min(duration, 60.0), scratch / "animation.html"
             )
-        (staging / "summary.json").write_text(json.dumps(summary, indent=2), encoding="utf-8")
-        staging.chmod(0o755)
-        if output_dir.exists():
-            shutil.rmtree(output_dir)
-        staging.rename(output_dir)
-    except BaseException:
-        shutil.rmtree(staging, ignore_errors=True)
-        raise
+        (scratch / "summary.json").write_text(json.dumps(summary, indent=2), encoding="utf-8")
     return summary
 
 
