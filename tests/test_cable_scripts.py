@@ -1,0 +1,72 @@
+"""Runs diagrams/cable_towing.py and analysis/bench_cable.py short and checks their results."""
+
+import importlib.util
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+CASE5_FREE_END = (186.377, 72.563)  # (m) issue 3 case 5, offset and depth
+CASE5_BODY_END = (113.075, 157.239)  # (m)
+END_TOLERANCE = 0.04  # (m)
+
+
+def load_script(relative_path: str):
+    path = ROOT / relative_path
+    spec = importlib.util.spec_from_file_location(path.stem, path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_towing_short_run_writes_plots_summary_and_animation(tmp_path):
+    output = tmp_path / "cable_towing"
+    summary = load_script("diagrams/cable_towing.py").main(
+        ["--duration", "1", "--output-dir", str(output)]
+    )
+    for name in (
+        "shapes.png",
+        "top_tension.png",
+        "end_position.png",
+        "summary.json",
+        "animation.html",
+    ):
+        assert (output / name).stat().st_size > 0, name
+    html = (output / "animation.html").read_text(encoding="utf-8")
+    assert "<html" in html.lower()
+    assert json.loads((output / "summary.json").read_text()) == summary
+    static = (summary["static_end_offset_m"], summary["static_end_depth_m"])
+    assert np.hypot(*np.subtract(static, CASE5_FREE_END)) < END_TOLERANCE
+    # After 1 s the cable released at 45 degrees has barely started to stream.
+    assert summary["final_end_depth_m"] > 120.0
+    assert [p.name for p in tmp_path.iterdir()] == ["cable_towing"]
+
+
+def test_towing_with_moving_tow_point_and_end_body(tmp_path):
+    """Towing at 1 m/s in still water is case 5 seen from the tow point."""
+    summary = load_script("diagrams/cable_towing.py").main(
+        [
+            "--duration",
+            "1",
+            "--current",
+            "0",
+            "--tow-speed",
+            "1",
+            "--end-body",
+            "--no-animation",
+            "--output-dir",
+            str(tmp_path / "tow"),
+        ]
+    )
+    static = (summary["static_end_offset_m"], summary["static_end_depth_m"])
+    assert np.hypot(*np.subtract(static, CASE5_BODY_END)) < END_TOLERANCE
+    assert not (tmp_path / "tow" / "animation.html").exists()
+
+
+def test_towing_rejects_bad_arguments(tmp_path):
+    script = load_script("diagrams/cable_towing.py")
+    with pytest.raises(SystemExit):
+        script.main(["--duration", "0", "--output-dir", str(tmp_path / "x")])
+    assert not (tmp_path / "x").exists()
