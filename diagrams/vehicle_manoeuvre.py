@@ -26,38 +26,12 @@ from pydrake.systems.primitives import (
     TrajectorySource,
 )
 from pydrake.trajectories import PiecewisePolynomial
-from scipy.optimize import fsolve
 
 from tow_drake import MarineVehicle, VehicleParams, WaterParams, load_params
 from tow_drake.animation import MeshcatRecorder
 from tow_drake.output import atomic_output_dir
 from tow_drake.simulation import run_with_progress
-from tow_drake.vehicle import rotation_matrix
-
-
-def trim_straight_run(vehicle, speed: float, depth: float):
-    """Thrust (N), stern plane (rad), pitch (rad), heave velocity (m/s) of a level run."""
-    context = vehicle.CreateDefaultContext()
-    command_port = vehicle.GetInputPort("actuator_command")
-
-    def residual(unknowns):
-        thrust, plane, theta, w = unknowns
-        vehicle.set_state(
-            context,
-            [0, 0, depth, 0, theta, 0],
-            [speed * np.cos(theta), 0, w, 0, 0, 0],
-            [thrust, 0.0, plane],
-        )
-        command_port.FixValue(context, [thrust, 0.0, plane])
-        xdot = vehicle.EvalTimeDerivatives(context).CopyToVector()
-        return [xdot[6], xdot[8], xdot[10], xdot[2]]
-
-    solution, _, converged, message = fsolve(
-        residual, [400.0, 0.0, 0.0, 0.0], xtol=1e-12, full_output=True
-    )
-    if converged != 1:
-        raise RuntimeError(f"no trim at {speed} m/s and {depth} m depth: {message}")
-    return solution
+from tow_drake.vehicle import rotation_matrix, trim_straight_run
 
 
 def build_and_run(args) -> dict:
@@ -70,7 +44,8 @@ def build_and_run(args) -> dict:
         else VehicleParams.towing_vehicle()
     )
     vehicle = MarineVehicle(params, water)
-    thrust, plane, theta, w = trim_straight_run(vehicle, args.speed, args.depth)
+    trim = trim_straight_run(vehicle, args.speed, args.depth)
+    thrust, plane, theta, w = trim.thrust, trim.stern_plane, trim.pitch, trim.heave_velocity
 
     # command schedule: trim, then rudder to port-turn at t_turn, stern plane nudge later
     t_turn = min(10.0, 0.2 * args.duration)
@@ -91,12 +66,7 @@ def build_and_run(args) -> dict:
 
     simulator = Simulator(diagram)
     context = simulator.get_mutable_context()
-    vehicle.set_state(
-        vehicle.GetMyMutableContextFromRoot(context),
-        [0, 0, args.depth, 0, theta, 0],
-        [args.speed * np.cos(theta), 0, w, 0, 0, 0],
-        [thrust, 0.0, plane],
-    )
+    vehicle.set_state(vehicle.GetMyMutableContextFromRoot(context), trim.eta, trim.nu, trim.command)
     ResetIntegratorFromFlags(simulator, "runge_kutta3", 0.5)
     simulator.get_mutable_integrator().set_target_accuracy(1e-6)
     wall = run_with_progress(simulator, args.duration, label="vehicle manoeuvre")

@@ -15,6 +15,7 @@ from scipy.optimize import fsolve
 
 from tow_drake import HullCoefficients, MarineVehicle, VehicleParams, WaterParams
 from tow_drake.hull import myring_radius
+from tow_drake.vehicle import trim_straight_run
 
 INVISCID = dict(
     surge_drag_coefficient=0.0,
@@ -213,27 +214,13 @@ def test_rudder_step_turns_to_port_and_settles(sea_water):
     assert 1.5 < diameter / params.length < 15.0
 
 
-def _trimmed_run(vehicle, speed, depth):
-    """Thrust, stern plane, pitch and heave velocity for a level run at ``speed``."""
-    context = vehicle.CreateDefaultContext()
-
-    def residual(unknowns):
-        thrust, plane, theta, w = unknowns
-        u = speed * np.cos(theta) - 0 * w
-        nu = [u, 0, w, 0, 0, 0]
-        vehicle.set_state(context, [0, 0, depth, 0, theta, 0], nu, [thrust, 0, plane])
-        vehicle.GetInputPort("actuator_command").FixValue(context, [thrust, 0.0, plane])
-        xdot = vehicle.EvalTimeDerivatives(context).CopyToVector()
-        ground_speed = np.hypot(xdot[0], xdot[2])
-        return [xdot[6], xdot[8], xdot[10], xdot[2]] + 0 * ground_speed
-
-    thrust, plane, theta, w = fsolve(residual, [400.0, 0.0, 0.0, 0.0], xtol=1e-12)
-    return context, np.array([thrust, 0.0, plane]), theta, w
-
-
 def test_linearisation_about_trimmed_run_matches_central_differences(sea_water):
     vehicle = MarineVehicle(VehicleParams.towing_vehicle(), sea_water)
-    context, command, _, _ = _trimmed_run(vehicle, 2.0, 10.0)
+    trim = trim_straight_run(vehicle, 2.0, 10.0)
+    command = trim.command
+    context = vehicle.CreateDefaultContext()
+    vehicle.set_state(context, trim.eta, trim.nu, command)
+    vehicle.GetInputPort("actuator_command").FixValue(context, command)
     x0 = context.get_continuous_state_vector().CopyToVector()
     # it is a trim: the velocity states are at rest
     assert np.max(np.abs(vehicle.EvalTimeDerivatives(context).CopyToVector()[6:])) < 1e-9
