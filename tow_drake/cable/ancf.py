@@ -445,6 +445,222 @@ def _force_kernel(
                         out[base + 3 * k + c] += s_l[g, k] * density
 
 
+@numba.njit(cache=True, fastmath={"contract", "reassoc", "arcp", "afn", "nsz"})
+def _tangent_kernel(
+    q: np.ndarray,
+    v: np.ndarray,
+    current: np.ndarray,
+    stiffness: np.ndarray,
+    damping: np.ndarray,
+    ds_a: np.ndarray,
+    axial_operator: np.ndarray,
+    weights_a: np.ndarray,
+    ds_b: np.ndarray,
+    dds_b: np.ndarray,
+    weights_b: np.ndarray,
+    s_l: np.ndarray,
+    ds_l: np.ndarray,
+    weights_l: np.ndarray,
+    coefficients: np.ndarray,
+    with_drag: bool,
+) -> None:  # pragma: no cover - compiled
+    """K = -df/dq and D = -df/dv of :func:`_force_kernel`, general banded (23, N) each.
+
+    The bending-rate damping (a constant matrix) is not included.
+    """
+    ea, c_axial, ei, c_normal, c_tangential = (
+        coefficients[0],
+        coefficients[1],
+        coefficients[2],
+        coefficients[3],
+        coefficients[4],
+    )
+    num_elements = q.size // 6 - 1
+    ga, gb, gl = weights_a.size, weights_b.size, weights_l.size
+    stiffness[:, :] = 0.0
+    damping[:, :] = 0.0
+    ke = np.empty((12, 12))
+    de = np.empty((12, 12))
+    a = np.empty(3)
+    b = np.empty(3)
+    w = np.empty(3)
+    t = np.empty((ga, 3))
+    p_rate = np.empty((ga, 3))
+    norms = np.empty(ga)
+    strain = np.empty(ga)
+    strain_rate = np.empty(ga)
+    g_vec = np.empty((ga, 12))
+    p_vec = np.empty((ga, 12))
+    h_aa = np.empty((3, 3))
+    h_ab = np.empty((3, 3))
+    h_bb = np.empty((3, 3))
+    dg_dv = np.empty((3, 3))
+    dg_dt = np.empty((3, 3))
+    d_da = np.empty((3, 3))
+    proj = np.empty((3, 3))
+    for e in range(num_elements):
+        base = 6 * e
+        ke[:, :] = 0.0
+        de[:, :] = 0.0
+        # Axial.
+        for g in range(ga):
+            for c in range(3):
+                acc = 0.0
+                acc_dot = 0.0
+                for k in range(4):
+                    acc += ds_a[g, k] * q[base + 3 * k + c]
+                    acc_dot += ds_a[g, k] * v[base + 3 * k + c]
+                a[c] = acc
+                w[c] = acc_dot
+            norm = np.sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2])
+            rate = 0.0
+            for c in range(3):
+                t[g, c] = a[c] / norm
+                rate += t[g, c] * w[c]
+            for c in range(3):
+                p_rate[g, c] = (w[c] - rate * t[g, c]) / norm
+            norms[g] = norm
+            strain[g] = norm - 1.0
+            strain_rate[g] = rate
+            for k in range(4):
+                for c in range(3):
+                    g_vec[g, 3 * k + c] = ds_a[g, k] * t[g, c]
+                    p_vec[g, 3 * k + c] = ds_a[g, k] * p_rate[g, c]
+        for h in range(ga):
+            assumed = 0.0
+            assumed_rate = 0.0
+            for g in range(ga):
+                assumed += strain[g] * axial_operator[g, h]
+                assumed_rate += strain_rate[g] * axial_operator[g, h]
+            axial_force = ea * assumed + c_axial * assumed_rate
+            geometric = weights_a[h] * axial_force / norms[h]
+            for i in range(3):
+                for j in range(3):
+                    proj[i, j] = (1.0 if i == j else 0.0) - t[h, i] * t[h, j]
+            for k in range(4):
+                for l in range(4):
+                    factor = geometric * ds_a[h, k] * ds_a[h, l]
+                    for i in range(3):
+                        for j in range(3):
+                            ke[3 * k + i, 3 * l + j] += factor * proj[i, j]
+            # Material part couples the points through the assumed-strain operator:
+            # weights_a[h] A[h, g] = weights_a[h] axial_operator[g, h].
+            for g in range(ga):
+                coupling = weights_a[h] * axial_operator[g, h]
+                if coupling == 0.0:
+                    continue
+                for m in range(12):
+                    left = coupling * g_vec[h, m]
+                    for n in range(12):
+                        ke[m, n] += left * (ea * g_vec[g, n] + c_axial * p_vec[g, n])
+                        de[m, n] += left * c_axial * g_vec[g, n]
+        # Bending: Hessian of W = EI / 2 f, f = (A B - C^2) / A^3.
+        if ei != 0.0:
+            for g in range(gb):
+                for c in range(3):
+                    acc_a = 0.0
+                    acc_b = 0.0
+                    for k in range(4):
+                        acc_a += ds_b[g, k] * q[base + 3 * k + c]
+                        acc_b += dds_b[g, k] * q[base + 3 * k + c]
+                    a[c] = acc_a
+                    b[c] = acc_b
+                big_a = a[0] * a[0] + a[1] * a[1] + a[2] * a[2]
+                big_b = b[0] * b[0] + b[1] * b[1] + b[2] * b[2]
+                big_c = a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+                gg = big_a * big_b - big_c * big_c
+                inv_a = 1.0 / big_a
+                inv_a3 = inv_a * inv_a * inv_a
+                inv_a4 = inv_a3 * inv_a
+                inv_a5 = inv_a4 * inv_a
+                half = 0.5 * ei * weights_b[g]
+                for i in range(3):
+                    grad_a_i = 2.0 * big_b * a[i] - 2.0 * big_c * b[i]
+                    for j in range(3):
+                        grad_a_j = 2.0 * big_b * a[j] - 2.0 * big_c * b[j]
+                        grad_b_j = 2.0 * big_a * b[j] - 2.0 * big_c * a[j]
+                        delta = 1.0 if i == j else 0.0
+                        h_aa[i, j] = half * (
+                            (2.0 * big_b * delta - 2.0 * b[i] * b[j]) * inv_a3
+                            - 6.0 * (grad_a_i * a[j] + a[i] * grad_a_j) * inv_a4
+                            - 6.0 * gg * delta * inv_a4
+                            + 48.0 * gg * a[i] * a[j] * inv_a5
+                        )
+                        h_ab[i, j] = half * (
+                            (4.0 * a[i] * b[j] - 2.0 * b[i] * a[j] - 2.0 * big_c * delta) * inv_a3
+                            - 6.0 * a[i] * grad_b_j * inv_a4
+                        )
+                        h_bb[i, j] = half * (2.0 * big_a * delta - 2.0 * a[i] * a[j]) * inv_a3
+                for k in range(4):
+                    for l in range(4):
+                        f_aa = ds_b[g, k] * ds_b[g, l]
+                        f_ab = ds_b[g, k] * dds_b[g, l]
+                        f_ba = dds_b[g, k] * ds_b[g, l]
+                        f_bb = dds_b[g, k] * dds_b[g, l]
+                        for i in range(3):
+                            for j in range(3):
+                                ke[3 * k + i, 3 * l + j] += (
+                                    f_aa * h_aa[i, j]
+                                    + f_ab * h_ab[i, j]
+                                    + f_ba * h_ab[j, i]
+                                    + f_bb * h_bb[i, j]
+                                )
+        # Drag: density |a| f_d(v_rel, t); K -= S^T d/da S', D -= S^T d/dv S.
+        if with_drag:
+            for g in range(gl):
+                for c in range(3):
+                    acc = 0.0
+                    acc_v = 0.0
+                    for k in range(4):
+                        acc += ds_l[g, k] * q[base + 3 * k + c]
+                        acc_v += s_l[g, k] * v[base + 3 * k + c]
+                    a[c] = acc
+                    w[c] = acc_v - current[c]
+                norm = np.sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2])
+                tl = a / norm
+                s = tl[0] * w[0] + tl[1] * w[1] + tl[2] * w[2]
+                normal_sq = 0.0
+                for c in range(3):
+                    b[c] = w[c] - s * tl[c]
+                    normal_sq += b[c] * b[c]
+                vn = np.sqrt(normal_sq)
+                abs_s = abs(s)
+                for i in range(3):
+                    n_i = b[i] / vn if vn > 0.0 else 0.0
+                    g_i = c_normal * vn * b[i] + c_tangential * abs_s * s * tl[i]
+                    for j in range(3):
+                        n_j = b[j] / vn if vn > 0.0 else 0.0
+                        delta = 1.0 if i == j else 0.0
+                        proj[i, j] = delta - tl[i] * tl[j]
+                        dg_dv[i, j] = (
+                            c_normal * vn * (n_i * n_j + delta - tl[i] * tl[j])
+                            + 2.0 * c_tangential * abs_s * tl[i] * tl[j]
+                        )
+                        dg_dt[i, j] = c_normal * (
+                            -s * b[i] * n_j - vn * (tl[i] * w[j] + s * delta)
+                        ) + c_tangential * (2.0 * abs_s * tl[i] * w[j] + abs_s * s * delta)
+                        d_da[i, j] = -g_i * tl[j]
+                for i in range(3):
+                    for j in range(3):
+                        acc = 0.0
+                        for m in range(3):
+                            acc += dg_dt[i, m] * proj[m, j]
+                        d_da[i, j] -= acc
+                for k in range(4):
+                    for l in range(4):
+                        f_q = weights_l[g] * s_l[g, k] * ds_l[g, l]
+                        f_v = weights_l[g] * s_l[g, k] * s_l[g, l] * norm
+                        for i in range(3):
+                            for j in range(3):
+                                ke[3 * k + i, 3 * l + j] -= f_q * d_da[i, j]
+                                de[3 * k + i, 3 * l + j] += f_v * dg_dv[i, j]
+        # Scatter into the general banded form: ab[11 + i - j, j] += A[i, j].
+        for m in range(12):
+            for n in range(12):
+                stiffness[11 + m - n, base + n] += ke[m, n]
+                damping[11 + m - n, base + n] += de[m, n]
+
+
 class AncfCableModel:
     """The ANCF cable: constant matrices, generalized forces and their tangents.
 
@@ -548,11 +764,9 @@ class AncfCableModel:
         xi_a, w_a = _gauss(n_axial)
         # N at the axial points = EA (A eps) (+ c_a A eps_dot); see _strain_operator.
         self._strain_operator_T = _strain_operator(xi_a, w_a, axial_stabilization).T.copy()
-        self._axial_pair_weights = (w_a * l)[:, None] * self._strain_operator_T.T  # (ga, ga)
         xi_b, w_b = _gauss(n_bending)
         xi_l, w_l = _gauss(n_load)
         _, ds_a, _ = _hermite(xi_a, l)
-        self._ds_a = ds_a
         _, ds_b, dds_b = _hermite(xi_b, l)
         s_l, ds_l, _ = _hermite(xi_l, l)
         self._num_axial_points = ga = len(xi_a)
@@ -596,6 +810,9 @@ class AncfCableModel:
         )
         self._bending_damping_element = np.kron(bending_scalar, eye)
         self._bending_damping_scalar = self._assemble_scalar(bending_scalar)
+        self._bending_damping_banded = self._assemble_general(
+            np.broadcast_to(self._bending_damping_element, (n, 12, 12))
+        )
         # Exact for the cubic shape functions.
         gravity_element = self.wet_weight_per_length * np.einsum("g,gk->k", w_m * l, s_m)
         gravity = np.zeros((n, 4, 3))
@@ -636,24 +853,8 @@ class AncfCableModel:
         self.structural_mass_cholesky = scipy.linalg.cholesky_banded(
             self.structural_mass_banded, lower=True
         )
-        # Stacked shape products for the stiffness: (term, gauss) -> (4, 4) weights.
-        self._shape_pairs_elastic = np.concatenate(
-            [
-                np.einsum("g,gk,gl->gkl", self._weights_a, ds_a, ds_a),  # axial
-                np.einsum("g,gk,gl->gkl", self._weights_b, ds_b, ds_b),  # aa
-                np.einsum("g,gk,gl->gkl", self._weights_b, ds_b, dds_b),  # ab
-                np.einsum("g,gk,gl->gkl", self._weights_b, dds_b, ds_b),  # ba
-                np.einsum("g,gk,gl->gkl", self._weights_b, dds_b, dds_b),  # bb
-            ]
-        ).reshape(-1, 16)
-        # Load pairs: rows S, columns S' (drag stiffness) or S (drag damping, added mass).
-        self._shape_pairs_load_q = np.einsum("g,gk,gl->gkl", self._weights_l, s_l, ds_l).reshape(
-            -1, 16
-        )
+        # Load pairs (rows and columns S) for the added mass.
         self._shape_pairs_load_v = np.einsum("g,gk,gl->gkl", self._weights_l, s_l, s_l).reshape(
-            -1, 16
-        )
-        self._shape_pairs_axial = np.einsum("g,gk,gl->gkl", self._weights_a, ds_a, ds_a).reshape(
             -1, 16
         )
 
@@ -806,72 +1007,53 @@ class AncfCableModel:
         Includes the elastic, internal-damping and drag terms (the drag depends on q
         through the tangent direction and the stretch). ``v`` defaults to rest.
         """
-        v = np.zeros(self.num_coordinates) if v is None else np.asarray(v, dtype=float)
-        self._load_inputs(q, v)
-        ga, gb = self._num_axial_points, self._num_bending_points
-        points = self._q_points
-        eye = np.eye(3)
-        # Axial: density w_h N_h t_h with N = EA A eps + c A eps_dot. Geometric part
-        # (N_h / |a_h|) P_h at each point; material part couples the points through A:
-        # sum_hk w_h A_hk g_h (EA g_k + c p_k)^T, g = S'^T t, p = S'^T P a_dot / |a|.
-        a = points[:, :ga]
-        a_norm = np.sqrt(np.einsum("egc,egc->eg", a, a))
-        t = a / a_norm[..., None]
-        proj = eye - t[..., :, None] * t[..., None, :]
-        axial_force = self.axial_stiffness * ((a_norm - 1.0) @ self._strain_operator_T)
-        a_dot = self._v_points[:, self._num_load_points :]
-        eps_dot = np.einsum("egc,egc->eg", t, a_dot)
-        if self.axial_damping:
-            axial_force = axial_force + self.axial_damping * (eps_dot @ self._strain_operator_T)
-        h_axial = (axial_force / a_norm)[..., None, None] * proj
-        g_vectors = (self._ds_a[None, :, :, None] * t[:, :, None, :]).reshape(-1, ga, 12)
-        right = self.axial_stiffness * g_vectors
-        if self.axial_damping:
-            p_a_dot = (a_dot - eps_dot[..., None] * t) / a_norm[..., None]
-            right = right + self.axial_damping * (
-                self._ds_a[None, :, :, None] * p_a_dot[:, :, None, :]
-            ).reshape(-1, ga, 12)
-        material = np.einsum("ehi,hk,ekj->eij", g_vectors, self._axial_pair_weights, right)
-        blocks = [h_axial]
-        if self.bending_stiffness:
-            ab_ = points[:, ga : ga + gb]
-            bb_ = points[:, ga + gb : ga + 2 * gb]
-            A = np.einsum("egc,egc->eg", ab_, ab_)[..., None, None]
-            B = np.einsum("egc,egc->eg", bb_, bb_)[..., None, None]
-            C = np.einsum("egc,egc->eg", ab_, bb_)[..., None, None]
-            g = A * B - C * C
-            av, bv = ab_[..., :, None], bb_[..., :, None]  # column vectors
-            aT, bT = ab_[..., None, :], bb_[..., None, :]
-            grad_g_a = 2.0 * B * av - 2.0 * C * bv
-            grad_g_b = 2.0 * A * bv - 2.0 * C * av
-            A3, A4, A5 = A**3, A**4, A**5
-            h_aa = (
-                (2.0 * B * eye - 2.0 * bv * bT) / A3
-                - 6.0 * (grad_g_a * aT + av * np.swapaxes(grad_g_a, -1, -2)) / A4
-                - 6.0 * g * eye / A4
-                + 48.0 * g * av * aT / A5
-            )
-            h_ab = (4.0 * av * bT - 2.0 * bv * aT - 2.0 * C * eye) / A3 - 6.0 * av * np.swapaxes(
-                grad_g_b, -1, -2
-            ) / A4
-            h_bb = (2.0 * A * eye - 2.0 * av * aT) / A3
-            half_ei = 0.5 * self.bending_stiffness
-            blocks += [
-                half_ei * h_aa,
-                half_ei * h_ab,
-                half_ei * np.swapaxes(h_ab, -1, -2),
-                half_ei * h_bb,
-            ]
-            stiffness = self._blocks_to_elements(
-                self._shape_pairs_elastic, np.concatenate(blocks, axis=1)
-            )
-        else:
-            stiffness = self._blocks_to_elements(self._shape_pairs_axial, h_axial)
-        stiffness += material
-        if self.water.density != 0.0:
-            _, dfd_da = self._drag_jacobians(*self._load_tangents(), current)
-            stiffness -= self._blocks_to_elements(self._shape_pairs_load_q, dfd_da)
-        return self._assemble_general(stiffness)
+        return self.tangents(q, v, current)[0]
+
+    def damping_banded(
+        self, q: np.ndarray, v: np.ndarray | None = None, current: np.ndarray | None = None
+    ) -> np.ndarray:
+        """Tangent damping D = -df/dv in general banded form (23, N) (N s/m).
+
+        Drag and internal damping.
+        """
+        return self.tangents(q, v, current)[1]
+
+    def tangents(
+        self,
+        q: np.ndarray,
+        v: np.ndarray | None = None,
+        current: np.ndarray | None = None,
+        out: tuple[np.ndarray, np.ndarray] | None = None,
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Both tangents ``(K, D)`` = (-df/dq, -df/dv), general banded form (23, N) each.
+
+        Parameters
+        ----------
+        q, v : ndarray, shape (N,)
+            Coordinates and rates; ``v`` defaults to rest.
+        current : array_like, shape (3,), optional
+            Default ``water.current``.
+        out : tuple of two ndarrays, shape (23, N), optional
+            Where to write K and D (overwritten).
+        """
+        q = self._checked(q, "q")
+        v = np.zeros(self.num_coordinates) if v is None else self._checked(v, "v")
+        u = self.current if current is None else np.asarray(current, dtype=float)
+        shape = (2 * LOWER_BANDWIDTH + 1, self.num_coordinates)
+        stiffness, damping = (np.empty(shape), np.empty(shape)) if out is None else out
+        _tangent_kernel(
+            q,
+            v,
+            u,
+            stiffness,
+            damping,
+            *self._kernel_shapes,
+            self._kernel_coefficients,
+            self._with_drag,
+        )
+        if self.bending_damping:
+            damping += self._bending_damping_banded
+        return stiffness, damping
 
     def _load_tangents(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """|r'|, t and P at the load points of the loaded q."""
@@ -880,68 +1062,6 @@ class AncfCableModel:
         t = a / a_norm[..., None]
         proj = np.eye(3) - t[..., :, None] * t[..., None, :]
         return a_norm, t, proj
-
-    def _drag_jacobians(
-        self, a_norm: np.ndarray, t: np.ndarray, proj: np.ndarray, current: np.ndarray | None
-    ) -> tuple[np.ndarray, np.ndarray]:
-        """d(density)/dv and d(density)/da of the drag density |a| f_d at load points."""
-        eye = np.eye(3)
-        u = self.current if current is None else np.asarray(current, dtype=float)
-        v_rel = self._v_points[:, : self._num_load_points] - u
-        s = np.einsum("egc,egc->eg", v_rel, t)
-        v_n = v_rel - s[..., None] * t
-        v_n_norm = np.sqrt(np.einsum("egc,egc->eg", v_n, v_n))
-        safe = np.where(v_n_norm > 0.0, v_n_norm, 1.0)
-        n_hat = np.where((v_n_norm > 0.0)[..., None], v_n / safe[..., None], 0.0)
-        cn, ct = self._normal_drag, self._tangential_drag
-        tt = t[..., :, None] * t[..., None, :]
-        nn = n_hat[..., :, None] * n_hat[..., None, :]
-        vn_n = v_n_norm[..., None, None]
-        abs_s = np.abs(s)[..., None, None]
-        s_ = s[..., None, None]
-        # g = cn |v_n| v_n + ct |s| s t; density = -|a| g.
-        dg_dv = cn * (vn_n * nn + vn_n * proj) + ct * 2.0 * abs_s * tt
-        vT = v_rel[..., None, :]
-        dg_dt = cn * (
-            -s_ * v_n[..., :, None] * n_hat[..., None, :] - vn_n * (t[..., :, None] * vT + s_ * eye)
-        ) + ct * (2.0 * abs_s * t[..., :, None] * vT + abs_s * s_ * eye)
-        g = cn * vn_n[..., 0] * v_n + ct * (abs_s[..., 0] * s_[..., 0]) * t
-        d_da = -(g[..., :, None] * t[..., None, :]) - dg_dt @ proj
-        d_dv = -a_norm[..., None, None] * dg_dv
-        return d_dv, d_da
-
-    def damping_banded(
-        self, q: np.ndarray, v: np.ndarray, current: np.ndarray | None = None
-    ) -> np.ndarray:
-        """Tangent damping D = -df/dv in general banded form (23, N) (N s/m).
-
-        Drag and internal damping.
-        """
-        self._load_inputs(q, v)
-        ga = self._num_axial_points
-        a = self._q_points[:, :ga]
-        a_norm = np.sqrt(np.einsum("egc,egc->eg", a, a))
-        t = a / a_norm[..., None]
-        n = self.num_elements
-        damping = np.broadcast_to(self._bending_damping_element, (n, 12, 12)).copy()
-        if self.axial_damping:
-            g_vectors = (self._ds_a[None, :, :, None] * t[:, :, None, :]).reshape(
-                -1, self._num_axial_points, 12
-            )
-            damping += self.axial_damping * np.einsum(
-                "ehi,hk,ekj->eij", g_vectors, self._axial_pair_weights, g_vectors
-            )
-        if self.water.density != 0.0:
-            dfd_dv, _ = self._drag_jacobians(*self._load_tangents(), current)
-            damping -= self._blocks_to_elements(self._shape_pairs_load_v, dfd_dv)
-        return self._assemble_general(damping)
-
-    def tangents(
-        self, q: np.ndarray, v: np.ndarray | None = None, current: np.ndarray | None = None
-    ) -> tuple[np.ndarray, np.ndarray]:
-        """Both tangents ``(K, D)`` = (-df/dq, -df/dv), general banded form (23, N) each."""
-        v = np.zeros(self.num_coordinates) if v is None else v
-        return self.stiffness_banded(q, v, current), self.damping_banded(q, v, current)
 
     # ------------------------------------------------------------------ mass
     def mass_matrix_banded(self, q: np.ndarray | None = None) -> np.ndarray:
