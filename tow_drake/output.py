@@ -40,6 +40,7 @@ def atomic_output_dir(target: str | Path) -> Iterator[Path]:
     except BaseException:
         shutil.rmtree(scratch, ignore_errors=True)
         raise
+    scratch.chmod(0o755)  # mkdtemp makes it private; results are for everyone to read
     old = None
     if target.exists():
         old = target.with_name(f".{target.name}-old-{scratch.name}")
