@@ -661,6 +661,43 @@ def _tangent_kernel(
                 damping[11 + m - n, base + n] += de[m, n]
 
 
+@numba.njit(cache=True, fastmath={"contract", "reassoc", "arcp", "afn", "nsz"})
+def _added_mass_kernel(
+    q: np.ndarray,
+    out: np.ndarray,
+    base_mass: np.ndarray,
+    s_l: np.ndarray,
+    ds_l: np.ndarray,
+    weights_l: np.ndarray,
+    added_mass: float,
+) -> None:  # pragma: no cover - compiled
+    """``out`` = ``base_mass`` + m_a int S^T (I - t t^T) S dx, lower banded (12, N)."""
+    num_elements = q.size // 6 - 1
+    out[:, :] = base_mass
+    a = np.empty(3)
+    me = np.empty((12, 12))
+    for e in range(num_elements):
+        base = 6 * e
+        me[:, :] = 0.0
+        for g in range(weights_l.size):
+            for c in range(3):
+                acc = 0.0
+                for k in range(4):
+                    acc += ds_l[g, k] * q[base + 3 * k + c]
+                a[c] = acc
+            norm_sq = a[0] * a[0] + a[1] * a[1] + a[2] * a[2]
+            for k in range(4):
+                for l in range(4):
+                    factor = added_mass * weights_l[g] * s_l[g, k] * s_l[g, l]
+                    for i in range(3):
+                        for j in range(3):
+                            delta = 1.0 if i == j else 0.0
+                            me[3 * k + i, 3 * l + j] += factor * (delta - a[i] * a[j] / norm_sq)
+        for m in range(12):
+            for n in range(m + 1):
+                out[m - n, base + n] += me[m, n]
+
+
 class AncfCableModel:
     """The ANCF cable: constant matrices, generalized forces and their tangents.
 
@@ -776,19 +813,14 @@ class AncfCableModel:
         self._weights_a = w_a * l  # (ga,)
         self._weights_b = w_b * l  # (gb,)
         self._weights_l = w_l * l  # (gl,)
-        # Interpolation of q: rows [r' at a, r' at b, r'' at b, r' at l];
-        # of v: rows [r at l, r' at a].
+        # Interpolation of q (energies, tension): rows [r' at a, r' at b, r'' at b, r' at l].
         self._interp_q = np.vstack([ds_a, ds_b, dds_b, ds_l])  # (ga + 2 gb + gl, 4)
-        self._interp_v = np.vstack([s_l, ds_a])  # (gl + ga, 4)
         self._slice_load = slice(ga + 2 * gb, ga + 2 * gb + gl)
 
         # Work arrays.
         self._q_buffer = np.zeros(self.num_coordinates)
-        self._v_buffer = np.zeros(self.num_coordinates)
         self._q_elements = self._element_view(self._q_buffer)  # (n, 4, 3) view
-        self._v_elements = self._element_view(self._v_buffer)
         self._q_points = np.zeros((n, ga + 2 * gb + gl, 3))
-        self._v_points = np.zeros((n, gl + ga, 3))
 
         # Index maps for banded assembly of element matrices (local (m, p) -> band row).
         m_idx, p_idx = np.meshgrid(np.arange(12), np.arange(12), indexing="ij")
@@ -853,10 +885,6 @@ class AncfCableModel:
         self.structural_mass_cholesky = scipy.linalg.cholesky_banded(
             self.structural_mass_banded, lower=True
         )
-        # Load pairs (rows and columns S) for the added mass.
-        self._shape_pairs_load_v = np.einsum("g,gk,gl->gkl", self._weights_l, s_l, s_l).reshape(
-            -1, 16
-        )
 
     # ------------------------------------------------------------------ layout helpers
     def _element_view(self, buffer: np.ndarray) -> np.ndarray:
@@ -902,7 +930,6 @@ class AncfCableModel:
         """Assemble symmetric element matrices into lower banded form (12, N)."""
         return self._assemble_general(element_matrices)[LOWER_BANDWIDTH:].copy()
 
-    @staticmethod
     def _blocks_to_elements(shape_pairs: np.ndarray, blocks: np.ndarray) -> np.ndarray:
         """Element matrices from per-point 3x3 blocks.
 
@@ -914,12 +941,10 @@ class AncfCableModel:
         return kl_ij.reshape(n, 4, 4, 3, 3).transpose(0, 1, 3, 2, 4).reshape(n, 12, 12)
 
     # ------------------------------------------------------------------ forces
-    def _load_inputs(self, q: np.ndarray, v: np.ndarray | None) -> None:
+    def _load_inputs(self, q: np.ndarray) -> None:
+        """Interpolate r' and r'' at all quadrature points (for energies and tension)."""
         np.copyto(self._q_buffer, q)
         np.matmul(self._interp_q, self._q_elements, out=self._q_points)
-        if v is not None:
-            np.copyto(self._v_buffer, v)
-            np.matmul(self._interp_v, self._v_elements, out=self._v_points)
 
     def generalized_force(
         self,
@@ -1055,14 +1080,6 @@ class AncfCableModel:
             damping += self._bending_damping_banded
         return stiffness, damping
 
-    def _load_tangents(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """|r'|, t and P at the load points of the loaded q."""
-        a = self._q_points[:, self._slice_load]
-        a_norm = np.sqrt(np.einsum("egc,egc->eg", a, a))
-        t = a / a_norm[..., None]
-        proj = np.eye(3) - t[..., :, None] * t[..., None, :]
-        return a_norm, t, proj
-
     # ------------------------------------------------------------------ mass
     def mass_matrix_banded(self, q: np.ndarray | None = None) -> np.ndarray:
         """Mass matrix M(q) incl. added mass, lower banded form (12, N) (kg).
@@ -1077,12 +1094,17 @@ class AncfCableModel:
             )
         if q is None:
             raise ValueError("mass_matrix_banded needs q with added_mass='normal'")
-        self._load_inputs(q, None)
-        _, _, proj = self._load_tangents()
-        added = self._blocks_to_elements(
-            self._shape_pairs_load_v, self.added_mass_per_length * proj
+        out = np.empty_like(self.structural_mass_banded)
+        _added_mass_kernel(
+            self._checked(q, "q"),
+            out,
+            self.structural_mass_banded,
+            self._kernel_shapes[6],
+            self._kernel_shapes[7],
+            self._weights_l,
+            self.added_mass_per_length,
         )
-        return self.structural_mass_banded + self._assemble_symmetric(added)
+        return out
 
     def mass_matrix_general_banded(self, q: np.ndarray | None = None) -> np.ndarray:
         """Mass matrix M(q) in the general banded form (23, N) of ``solve_banded`` (kg)."""
@@ -1166,7 +1188,7 @@ class AncfCableModel:
         tension : ndarray, shape (n * g,)
             EA eps (N), elastic part only.
         """
-        self._load_inputs(q, None)
+        self._load_inputs(q)
         a = self._q_points[:, self._slice_load]
         tension = self.axial_stiffness * (np.linalg.norm(a, axis=-1) - 1.0)
         xi = self._load_xi
@@ -1236,7 +1258,7 @@ class AncfCableModel:
 
     def potential_energy(self, q: np.ndarray) -> float:
         """Elastic energy plus the potential of weight less buoyancy (J)."""
-        self._load_inputs(q, None)
+        self._load_inputs(q)
         ga, gb = self._num_axial_points, self._num_bending_points
         points = self._q_points
         eps = np.linalg.norm(points[:, :ga], axis=-1) - 1.0
