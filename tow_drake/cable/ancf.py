@@ -24,18 +24,37 @@ Elastic energy (per element, integrated by Gauss-Legendre quadrature)
 
 ``eps = |r'| - 1`` makes the axial force ``T = EA eps`` the true (Cauchy) tension, as in
 Hooke's law for the elastic catenary (Irvine 1981) and in lumped-mass codes; the axial
-tangent along the cable is then exactly ``EA`` at any pretension. The exact curvature
-(rather than the simplified ``|r''|``) keeps large-deflection bending exact for an
-extensible line (Gerstmayr & Shabana 2006 show the simplified form errs by O(eps)).
+tangent along the cable is then exactly ``EA`` at any pretension (a Green-Lagrange strain
+would stiffen it by 1.5 eps and shift the axial frequencies by that much). The exact
+curvature (rather than the simplified ``|r''|``, which errs by O(eps) and mixes in the
+stretch gradient) keeps large-deflection bending right for an extensible line.
 
-Quadrature: ``axial_gauss_points`` (default 3) for the axial term and for the distributed
-loads and ``bending_gauss_points`` (default 3) for the curvature term. Gerstmayr & Shabana
-(2006) and Gerstmayr & Irschik (2008) note that an over-integrated axial term of a curved
-gradient-deficient element carries spurious axial strain (membrane/axial locking) that
-stiffens bending when EA l^2 / EI is large (here 6e5 for 2.5 m elements); a reduced order
-for the axial term relaxes it. The defaults were chosen by the convergence study in the
-test suite (cantilever and catenary); see the report. The mass matrix is integrated
-exactly (4 points, degree 6).
+Quadrature and locking. A curved Hermite element cannot keep ``|r'| = 1`` everywhere:
+its axial strain carries a parasitic component of the highest Legendre degree that grows
+with (curvature * l)^2 and, weighted by EA l^2 / EI (6e5 for 2.5 m elements of the thesis
+cable), stiffens bending (membrane or axial locking; Gerstmayr & Irschik 2008). Measured
+here on the large-deflection cantilever with 2 elements: full 5-point integration of the
+axial term errs by 7.8 %, 3 points by 7.9 %, 2 points by 0.5 %. Two points remove the
+locking but leave a zero-energy mode (the P2 strain pattern: all nodal gradients scaled
+alike), singular for a pinned straight cable, and under-integrate the geometric stiffness
+``(T / |r'|) int S'^T P S'`` (errors of 7.5e-5 and 1.0e-3 on the 2nd and 5th string
+frequencies with 20 elements).
+So the axial term uses an assumed strain (B-bar): at ``axial_gauss_points`` = 3 Gauss
+points the strain values are replaced by ``A eps``, ``A = (1 - beta) Pi + beta I``, where
+``Pi`` projects (in the quadrature's inner product) onto linear polynomials, removing the
+parasitic component, and ``beta = axial_stabilization`` (default 1e-4) keeps a trace of
+it so that no zero-energy mode remains. The energy is ``EA / 2 sum_g w_g eps_g (A eps)_g``
+and the force density at point g is ``w_g EA (A eps)_g t_g``, so the geometric stiffness
+is integrated exactly. Bending uses ``bending_gauss_points`` = 3 and the distributed loads
+(drag, added mass) ``load_gauss_points`` = 3 Gauss points; the mass matrix is exact
+(4 points). With 8 elements the cantilever tip is within 2.2e-4 of the extensible elastica,
+and the first five string frequencies with 20 elements within 2.4e-6.
+
+Implementation: the generalized force, the two tangents and the added-mass matrix are
+compiled loops over elements and Gauss points (numba, no per-call allocation beyond a few
+3-vectors); they are the only implementation of the force physics, so the tangents are
+checked against finite differences of the force in the tests. Float arrays only (no
+AutoDiffXd): linearise with the analytic tangents.
 
 Internal (Kelvin-Voigt) damping: axial force ``N = EA eps + c_a eps_dot`` with
 ``eps_dot = t . r'_dot`` and ``c_a = 2 zeta_a EA / omega_a``, ``omega_a = (pi / l)
