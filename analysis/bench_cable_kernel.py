@@ -1,0 +1,135 @@
+"""Time the ANCF cable kernel: force, tangents and mass matrix per call.
+
+Writes ``kernel_timings.csv`` and ``kernel_timings.png`` to the output directory and prints
+the table. Times are the best of several repeats (microseconds per call, one core); the
+machine load (``os.getloadavg``) is recorded with them because shared machines make single
+timings noisy.
+
+Usage::
+
+    python analysis/bench_cable_kernel.py [--output-dir DIR] [--quick]
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import os
+import tempfile
+import time
+from collections.abc import Callable, Sequence
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+
+from tow_drake import CableParams, WaterParams
+from tow_drake.cable import AncfCableModel
+
+ELEMENT_COUNTS = (10, 20, 40, 80)
+
+
+def best_time(function: Callable[[], object], calls: int, repeats: int) -> float:
+    """Best mean wall time of ``calls`` calls over ``repeats`` repeats (s)."""
+    for _ in range(min(calls, 50)):
+        function()
+    best = np.inf
+    for _ in range(repeats):
+        start = time.perf_counter()
+        for _ in range(calls):
+            function()
+        best = min(best, (time.perf_counter() - start) / calls)
+    return best
+
+
+def time_kernel(num_elements: int, calls: int, repeats: int) -> dict[str, float]:
+    """Microseconds per call of the kernel's evaluations for one mesh (case 5 cable)."""
+    params = CableParams(normal_drag_coefficient=1.2, tangential_drag_coefficient=0.01)
+    model = AncfCableModel(params, num_elements, WaterParams(current=[1.0, 0.0, 0.0]))
+    rng = np.random.default_rng(0)
+    q = model.straight_configuration([0.0, 0.0, 0.0], [186.0, 0.0, 72.0])
+    v = 0.1 * rng.standard_normal(q.size)
+    out = np.empty(q.size)
+    shape = (23, q.size)
+    tangents_out = (np.empty(shape), np.empty(shape))
+    return {
+        "num_elements": num_elements,
+        "force_us": 1e6 * best_time(lambda: model.generalized_force(q, v, out=out), calls, repeats),
+        "tangents_us": 1e6
+        * best_time(lambda: model.tangents(q, v, out=tangents_out), max(calls // 10, 1), repeats),
+        "mass_us": 1e6
+        * best_time(lambda: model.mass_matrix_banded(q), max(calls // 5, 1), repeats),
+    }
+
+
+def write_atomically(path: Path, writer: Callable[[Path], None]) -> None:
+    """Write through a temporary file in the same directory, then rename."""
+    with tempfile.NamedTemporaryFile(dir=path.parent, suffix=path.suffix, delete=False) as tmp:
+        temporary = Path(tmp.name)
+    try:
+        writer(temporary)
+        temporary.replace(path)
+    finally:
+        temporary.unlink(missing_ok=True)
+
+
+def main(argv: Sequence[str] | None = None) -> list[dict[str, float]]:
+    """Run the timing and write the table and plot; returns the rows."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument(
+        "--output-dir",
+        type=Path,
+        default=Path("output") / "bench_cable_kernel",
+        help="where to write kernel_timings.csv and .png",
+    )
+    parser.add_argument("--quick", action="store_true", help="few calls, for a smoke test")
+    args = parser.parse_args(argv)
+    calls, repeats = (20, 1) if args.quick else (2000, 5)
+    load_before = os.getloadavg()[0]
+    rows = [time_kernel(n, calls, repeats) for n in ELEMENT_COUNTS]
+    load = max(load_before, os.getloadavg()[0])
+    for row in rows:
+        row["load_average"] = load
+    args.output_dir.mkdir(parents=True, exist_ok=True)
+
+    def write_csv(path: Path) -> None:
+        with path.open("w", newline="") as handle:
+            table = csv.DictWriter(handle, fieldnames=list(rows[0]))
+            table.writeheader()
+            table.writerows(rows)
+
+    def write_plot(path: Path) -> None:
+        figure, axes = plt.subplots(figsize=(6, 4))
+        counts = [row["num_elements"] for row in rows]
+        for key, label in (
+            ("force_us", "generalized force"),
+            ("tangents_us", "tangents K and D"),
+            ("mass_us", "mass matrix M(q)"),
+        ):
+            axes.loglog(counts, [row[key] for row in rows], "o-", label=label)
+        axes.set_xlabel("elements")
+        axes.set_ylabel("time per call (us)")
+        axes.set_title(f"ANCF cable kernel (load average {load:.1f})")
+        axes.grid(True, which="both", alpha=0.3)
+        axes.legend()
+        figure.tight_layout()
+        figure.savefig(path, format="png", dpi=120)
+        plt.close(figure)
+
+    write_atomically(args.output_dir / "kernel_timings.csv", write_csv)
+    write_atomically(args.output_dir / "kernel_timings.png", write_plot)
+    print(f"load average {load:.2f}")
+    print("elements  force (us)  tangents (us)  mass (us)")
+    for row in rows:
+        print(
+            f"{row['num_elements']:8d}  {row['force_us']:10.1f}  {row['tangents_us']:13.1f}"
+            f"  {row['mass_us']:9.1f}"
+        )
+    return rows
+
+
+if __name__ == "__main__":
+    main()
