@@ -165,3 +165,36 @@ def test_taut_cable_frequencies() -> None:
     assert axial_expected == pytest.approx(5.80119, abs=1e-5)
     axial = frequencies[np.argmin(np.abs(frequencies - axial_expected))]
     assert axial == pytest.approx(axial_expected, rel=1e-4)
+
+
+@pytest.mark.parametrize(
+    ("added_mass", "transverse_scaled", "axial_scaled"),
+    [("normal", True, False), ("isotropic", True, True), ("none", False, False)],
+    ids=["normal", "isotropic", "none"],
+)
+def test_added_mass_models_on_the_taut_cable(
+    added_mass: str, transverse_scaled: bool, axial_scaled: bool
+) -> None:
+    """Normal added mass lowers the transverse frequencies by sqrt(mu / (mu + m_a)) and
+    leaves the axial ones; the isotropic approximation lowers both."""
+    params = CableParams()
+    water = WaterParams(gravity=0.0)  # weightless, to keep the cable straight
+    model = AncfCableModel(params, 20, water, added_mass=added_mass)
+    strain = 1.0e4 / model.axial_stiffness
+    q = model.straight_configuration([0.0, 0.0, 0.0], [params.length * (1 + strain), 0, 0])
+    free = ~fixed_coordinate_mask(20, "pinned", "pinned")
+    stiffness = banded_to_dense(model.stiffness_banded(q), 11, 11)[np.ix_(free, free)]
+    mass = banded_to_dense(model.mass_matrix_banded(q))[np.ix_(free, free)]
+    frequencies = np.sqrt(scipy.linalg.eigh(stiffness, mass, eigvals_only=True)) / (2 * np.pi)
+    air = AncfCableModel(params, 20, WaterParams(density=0.0, gravity=0.0))
+    air_mass = banded_to_dense(air.structural_mass_banded)[np.ix_(free, free)]
+    air_frequencies = np.sqrt(scipy.linalg.eigh(stiffness, air_mass, eigvals_only=True)) / (
+        2 * np.pi
+    )
+    ratio = np.sqrt(params.mass_per_length / (params.mass_per_length + model.added_mass_per_length))
+    expected_first = air_frequencies[0] * (ratio if transverse_scaled else 1.0)
+    assert frequencies[0] == pytest.approx(expected_first, rel=1e-9)
+    axial_air = 1 / (2 * params.length) * np.sqrt(model.axial_stiffness / params.mass_per_length)
+    axial_expected = axial_air * (ratio if axial_scaled else 1.0)
+    nearest = frequencies[np.argmin(np.abs(frequencies - axial_expected))]
+    assert nearest == pytest.approx(axial_expected, rel=1e-4)
