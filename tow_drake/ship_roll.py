@@ -71,7 +71,12 @@ import numpy as np
 from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
-from tow_drake._validation import require_in_range, require_positive
+from tow_drake._validation import (
+    require_finite,
+    require_in_range,
+    require_non_negative,
+    require_positive,
+)
 from tow_drake.params import WaterParams
 
 __all__ = [
@@ -171,16 +176,12 @@ class ShipParams:
         ):
             setattr(self, name, require_positive(f"ShipParams.{name}", getattr(self, name), unit))
         if self.added_roll_inertia is not None:
-            self.added_roll_inertia = require_in_range(
-                "ShipParams.added_roll_inertia", self.added_roll_inertia, 0.0, math.inf, "kg m^2"
+            self.added_roll_inertia = require_non_negative(
+                "ShipParams.added_roll_inertia", self.added_roll_inertia, "kg m^2"
             )
         if self.quadratic_roll_damping is not None:
-            self.quadratic_roll_damping = require_in_range(
-                "ShipParams.quadratic_roll_damping",
-                self.quadratic_roll_damping,
-                0.0,
-                math.inf,
-                "N m s^2/rad^2",
+            self.quadratic_roll_damping = require_non_negative(
+                "ShipParams.quadratic_roll_damping", self.quadratic_roll_damping, "N m s^2/rad^2"
             )
         if self.waterplane_coefficient is not None:
             self.waterplane_coefficient = require_in_range(
@@ -195,11 +196,11 @@ class ShipParams:
                 "ShipParams.wave_slope_coefficient", self.wave_slope_coefficient, 0.0, 1.0
             )
         for name in ("roll_damping_ratio", "heave_damping_ratio", "pitch_damping_ratio"):
-            value = getattr(self, name)
+            value = require_finite(f"ShipParams.{name}", getattr(self, name), "-")
             # half-open [0, 1): an underdamped oscillator, as the identification assumes
-            if not 0.0 <= float(value) < 1.0 or not math.isfinite(float(value)):
+            if not 0.0 <= value < 1.0:
                 raise ValueError(f"ShipParams.{name} must be in [0, 1) (-), got {value!r}")
-            setattr(self, name, float(value))
+            setattr(self, name, value)
         self.vanishing_angle = require_in_range(
             "ShipParams.vanishing_angle", self.vanishing_angle, 0.0, math.pi / 2, "rad"
         )
