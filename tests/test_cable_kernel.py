@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+import scipy.integrate
 import scipy.linalg
 
 from tow_drake import CableParams, WaterParams
@@ -198,3 +199,48 @@ def test_added_mass_models_on_the_taut_cable(
     axial_expected = axial_air * (ratio if axial_scaled else 1.0)
     nearest = frequencies[np.argmin(np.abs(frequencies - axial_expected))]
     assert nearest == pytest.approx(axial_expected, rel=1e-4)
+
+
+def test_sinking_cable_reaches_terminal_velocity_in_time() -> None:
+    """Case 6 by integration: a horizontal cable released at rest in still water.
+
+    Integrated with scipy's Radau and the analytic tangents as Jacobian; the cable stays
+    straight and sinks as a rigid body, so v(t) = v_T tanh(t / tau) with
+    tau = (mu + m_a) v_T / w.
+    """
+    params = CableParams()
+    water = WaterParams()
+    model = AncfCableModel(params, 4, water)
+    w = params.wet_weight_per_length(water)
+    terminal = np.sqrt(2.0 * w / (water.density * params.diameter * params.normal_drag_coefficient))
+    tau = (params.mass_per_length + model.added_mass_per_length) * terminal / w
+    size = model.num_coordinates
+    q0 = model.straight_configuration([0.0, 0.0, 0.0], [params.length, 0.0, 0.0])
+
+    def rhs(_t: float, y: np.ndarray) -> np.ndarray:
+        return np.concatenate([y[size:], model.accelerations(y[:size], y[size:])])
+
+    def jacobian(_t: float, y: np.ndarray) -> np.ndarray:
+        stiffness, damping = model.tangents(y[:size], y[size:])
+        mass = banded_to_dense(model.mass_matrix_banded(y[:size]))
+        top = np.hstack([np.zeros((size, size)), np.eye(size)])
+        bottom = -np.linalg.solve(
+            mass, np.hstack([banded_to_dense(stiffness, 11, 11), banded_to_dense(damping, 11, 11)])
+        )
+        return np.vstack([top, bottom])
+
+    times = np.array([0.5, 1.0, 3.0]) * tau
+    solution = scipy.integrate.solve_ivp(
+        rhs,
+        (0.0, times[-1]),
+        np.concatenate([q0, np.zeros(size)]),
+        method="Radau",
+        jac=jacobian,
+        t_eval=times,
+        rtol=1e-8,
+        atol=1e-10,
+    )
+    assert solution.success
+    sink_speed = solution.y[size + 2 :: 6, :]  # z-velocity of every node
+    expected = terminal * np.tanh(times / tau)
+    assert np.allclose(sink_speed, expected[None, :], rtol=1e-5)
