@@ -286,3 +286,37 @@ def test_oblique_wave_keeps_heave_roll_pitch_on_analytic_steady_orbit():
     for channel in range(3):
         error = np.max(np.abs(log.data()[channel] - expected[channel]))
         assert error < 1e-5 * amplitude[channel], channel
+
+
+def test_jonswap_sea_drives_roll_on_analytic_superposition():
+    # linear roll under 300 components, started on the steady orbit: phi(t) equals the sum
+    # over components of Re(H(i omega_i) P_i exp(i omega_i t)), H the analytic response
+    from pydrake.systems.analysis import ResetIntegratorFromFlags
+
+    field = WaveField.irregular(IrregularSeaParams(seed=5))
+    loads = WaveLoads(field)
+    phasors = field.amplitudes * (loads.cos_coefficients[1] - 1j * loads.sin_coefficients[1])
+    phasors = phasors * np.exp(1j * field.phases)
+    a, b, c, _ = linear_state_space()
+    states = np.stack(
+        [
+            np.linalg.solve(1j * w * np.eye(2) - a, b[:, 0] * p)
+            for w, p in zip(field.frequencies, phasors, strict=True)
+        ],
+        axis=1,
+    )  # (2, n)
+    builder = DiagramBuilder()
+    source = builder.AddSystem(WaveLoadSource(field))
+    roll = builder.AddSystem(ShipRoll())
+    builder.Connect(source.GetOutputPort("roll_moment"), roll.GetInputPort("roll_moment"))
+    logger = LogVectorOutput(roll.GetOutputPort("roll_angle"), builder, 0.5)
+    simulator = Simulator(builder.Build())
+    simulator.get_mutable_context().SetContinuousState(states.sum(axis=1).real)
+    ResetIntegratorFromFlags(simulator, "runge_kutta5", 0.5)
+    simulator.get_mutable_integrator().set_target_accuracy(1e-9)
+    simulator.AdvanceTo(300.0)
+    log = logger.FindLog(simulator.get_context())
+    expected = (c[0] @ states @ np.exp(1j * np.outer(field.frequencies, log.sample_times()))).real
+    roll_std = np.std(expected)
+    assert math.radians(3.0) < roll_std < math.radians(20.0)  # a realistic beam-sea roll
+    assert np.max(np.abs(log.data()[0] - expected)) < 1e-6 * roll_std
