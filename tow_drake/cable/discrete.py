@@ -136,8 +136,10 @@ class BandedFactor:
 class BandedMatrix:
     """Fast products with a band matrix given in scipy's ``solve_banded`` layout.
 
-    The band is copied into a CSR matrix of fixed structure (all band entries), so that
-    :meth:`update` is one gather and :meth:`multiply` one sparse product.
+    Up to ``dense_limit`` coordinates the band is scattered into a dense array and the
+    product is one BLAS ``gemv`` (a few microseconds for N = 126 or 246, less than the call
+    overhead of a sparse product); above it a CSR matrix of fixed structure is used.
+    :meth:`update` is one gather either way.
 
     Parameters
     ----------
@@ -145,9 +147,11 @@ class BandedMatrix:
         N.
     bandwidth : int
         b (lower = upper).
+    dense_limit : int
+        Largest N stored dense.
     """
 
-    def __init__(self, size: int, bandwidth: int) -> None:
+    def __init__(self, size: int, bandwidth: int, dense_limit: int = 400) -> None:
         rows, cols = [], []
         for i in range(size):
             for j in range(max(0, i - bandwidth), min(size, i + bandwidth + 1)):
@@ -155,20 +159,32 @@ class BandedMatrix:
                 cols.append(j)
         rows = np.asarray(rows)
         cols = np.asarray(cols)
-        # CSR stores row by row, columns ascending: the order built above.
+        # Row by row, columns ascending (the CSR order).
         self._gather = (bandwidth + rows - cols) * size + cols
-        indptr = np.searchsorted(rows, np.arange(size + 1))
-        self._matrix = scipy.sparse.csr_matrix(
-            (np.zeros(rows.size), cols, indptr), shape=(size, size)
-        )
+        self._dense = None
+        self._matrix = None
+        if size <= dense_limit:
+            self._dense = np.zeros((size, size))
+            self._scatter = rows * size + cols
+        else:
+            indptr = np.searchsorted(rows, np.arange(size + 1))
+            self._matrix = scipy.sparse.csr_matrix(
+                (np.zeros(rows.size), cols, indptr), shape=(size, size)
+            )
 
     def update(self, banded: np.ndarray) -> BandedMatrix:
         """Take the values of ``banded`` (shape (2 b + 1, N)); return self."""
-        self._matrix.data[:] = banded.ravel()[self._gather]
+        values = banded.ravel()[self._gather]
+        if self._dense is not None:
+            self._dense.flat[self._scatter] = values
+        else:
+            self._matrix.data[:] = values
         return self
 
     def multiply(self, x: np.ndarray) -> np.ndarray:
         """``A @ x``, shape (N,)."""
+        if self._dense is not None:
+            return self._dense @ x
         return self._matrix @ x
 
 
@@ -351,20 +367,26 @@ class ImplicitStepper:
         position_gain = c.beta * h * h
         velocity_gain = c.gamma * h
         multiply = self._mass_operator.multiply
+        # q_alpha = (1 - alpha_f) q1 + alpha_f q0 with q1 = q_predicted + position_gain a1.
+        q_alpha_base = (1.0 - c.alpha_f) * q_predicted + c.alpha_f * q0
+        v_alpha_base = (1.0 - c.alpha_f) * v_predicted + c.alpha_f * v0
+        q_alpha_gain = (1.0 - c.alpha_f) * position_gain
+        v_alpha_gain = (1.0 - c.alpha_f) * velocity_gain
         inertia_old = multiply(a0) * c.alpha_m
-        fixed = ~self._free
+        inertia_gain = 1.0 - c.alpha_m
+        fixed = self._prescribed
         for iteration in range(1, self.max_iterations + 1):
-            q1 = q_predicted + position_gain * a1
-            v1 = v_predicted + velocity_gain * a1
-            q_alpha = (1.0 - c.alpha_f) * q1 + c.alpha_f * q0
-            v_alpha = (1.0 - c.alpha_f) * v1 + c.alpha_f * v0
+            q_alpha = q_alpha_base + q_alpha_gain * a1
+            v_alpha = v_alpha_base + v_alpha_gain * a1
             force = self._force(q_alpha, v_alpha)
-            inertia = multiply(a1) * (1.0 - c.alpha_m) + inertia_old
+            inertia = multiply(a1)
+            inertia *= inertia_gain
+            inertia += inertia_old
             residual = inertia - force
             residual[fixed] = 0.0
             correction = factor.solve(residual)
-            size = position_gain * np.max(np.abs(correction))
-            if not np.isfinite(size):
+            size = position_gain * max(correction.max(), -correction.min())
+            if not size < np.inf:
                 worst = int(np.argmax(~np.isfinite(residual)))
                 raise StepDidNotConverge("non-finite generalized force", worst)
             a1 -= correction

@@ -94,6 +94,7 @@ END_FREE = "free"
 END_BODY = "body"
 _COORDINATES_PER_NODE = 6
 _BANDWIDTH = 11
+_MASS_CHECK_INTERVAL = 4  # steps between checks of the tangents' turn (added mass update)
 
 
 class CableDivergenceError(RuntimeError):
@@ -174,7 +175,7 @@ class AncfCable(LeafSystem):
         M depends on the tangents: the continuous mode evaluates M(q) at every call; the
         discrete mode holds M over a step and re-evaluates it at the start of a step once
         a node's unit tangent has turned by more than ``mass_update_angle`` since the last
-        evaluation.
+        evaluation (checked every 4 steps).
     mass_update_angle : float
         See ``added_mass`` (rad). Default 0.01: the inertia error is below m_a * 0.01 * a.
     """
@@ -212,6 +213,7 @@ class AncfCable(LeafSystem):
             np.cos(require_in_range("mass_update_angle", mass_update_angle, 0.0, np.pi / 2, "rad"))
         )
         self._mass_tangents: np.ndarray | None = None
+        self._mass_check_countdown = 0
         self.tension_arc_lengths = self.model.tension_at_gauss_points(
             self.model.straight_configuration(np.zeros(3), np.array([params.length, 0, 0]))
         )[0]
@@ -246,11 +248,14 @@ class AncfCable(LeafSystem):
         straight = self.model.straight_configuration(
             np.zeros(3), np.array([params.length, 0.0, 0.0])
         )
+        self._precompute_band_maps()
         self._mass_banded = self._mass_general(straight)  # M at rest, straight
         self._mass_operator = BandedMatrix(self.num_coordinates, _BANDWIDTH).update(
             self._mass_banded
         )
-        self._continuous_factor = self._constrained_mass_factor(self._mass_banded)
+        self._continuous_factor = self._constrained_mass_factor(
+            self._mass_banded, BandedFactor(_BANDWIDTH, _BANDWIDTH)
+        )
 
         # ---- ports
         self._end_kinematics_inputs = [
@@ -329,30 +334,50 @@ class AncfCable(LeafSystem):
     def _mass_general(self, q: np.ndarray | None) -> np.ndarray:
         """Mass matrix M(q) with lumped end bodies, (23, N) solve_banded layout (kg)."""
         lower = self.model.mass_matrix_banded(q)
+        mass = np.take(lower, self._lower_to_general_index)
+        mass[self._outside_band] = 0.0
+        mass[_BANDWIDTH] += self._lumped_masses
+        return mass
+
+    def _constrained_mass_factor(
+        self, mass: np.ndarray, factor: BandedFactor | None = None
+    ) -> BandedFactor:
+        """LU of M with prescribed rows and columns replaced by the identity.
+
+        Into ``factor`` (default: a work factor reused across calls).
+        """
+        factor = self._mass_factor_work if factor is None else factor
+        matrix = mass.copy()
+        matrix[self._constraint_band_mask] = 0.0
+        matrix[_BANDWIDTH, self._prescribed] = 1.0
+        factor.factor(matrix)
+        return factor
+
+    def _precompute_band_maps(self) -> None:
+        """Index maps: lower symmetric band -> general band; prescribed rows/columns."""
         size = self.num_coordinates
         b = _BANDWIDTH
-        mass = np.zeros((2 * b + 1, size))
-        mass[b:] = lower
-        for k in range(1, b + 1):
-            mass[b - k, k:] = lower[k, : size - k]
+        rows, cols = np.meshgrid(np.arange(2 * b + 1), np.arange(size), indexing="ij")
+        offset = rows - b  # i - j of the general layout's entry (i, j) = (j + offset, j)
+        i = cols + offset
+        # A[i, j] = L[|i - j|, min(i, j)] in the lower layout.
+        lower_row = np.abs(offset)
+        lower_col = np.minimum(i, cols)
+        self._outside_band = (i < 0) | (i >= size)
+        lower_col = np.clip(lower_col, 0, size - 1)
+        self._lower_to_general_index = lower_row * size + lower_col
+        mask = np.zeros((2 * b + 1, size), dtype=bool)
+        for index in self._prescribed:
+            mask[:, index] = True
+            for j in range(max(0, index - b), min(size, index + b + 1)):
+                mask[b + index - j, j] = True
+        self._constraint_band_mask = mask
+        self._lumped_masses = np.zeros(size)
         for end in range(2):
             body = self._end_bodies[end]
             if body is not None:
-                mass[_BANDWIDTH, self._end_position_indices[end]] += body.total_mass
-        return mass
-
-    def _constrained_mass_factor(self, mass: np.ndarray) -> BandedFactor:
-        """LU of M with prescribed rows and columns replaced by the identity."""
-        matrix = mass.copy()
-        b = _BANDWIDTH
-        for index in self._prescribed:
-            matrix[:, index] = 0.0
-            for j in range(max(0, index - b), min(self.num_coordinates, index + b + 1)):
-                matrix[b + index - j, j] = 0.0
-            matrix[b, index] = 1.0
-        factor = BandedFactor(b, b)
-        factor.factor(matrix)
-        return factor
+                self._lumped_masses[self._end_position_indices[end]] = body.total_mass
+        self._mass_factor_work = BandedFactor(b, b)
 
     # ------------------------------------------------------------------ helpers
     @property
@@ -591,6 +616,10 @@ class AncfCable(LeafSystem):
 
     def _update_step_mass(self, q: np.ndarray) -> None:
         """Re-evaluate M(q) for the step if a node tangent turned by ``mass_update_angle``."""
+        self._mass_check_countdown -= 1
+        if self._mass_tangents is not None and self._mass_check_countdown > 0:
+            return
+        self._mass_check_countdown = _MASS_CHECK_INTERVAL
         gradients = q.reshape(self.num_nodes, _COORDINATES_PER_NODE)[:, 3:]
         tangents = gradients / np.sqrt(np.einsum("ij,ij->i", gradients, gradients))[:, None]
         reference = self._mass_tangents
