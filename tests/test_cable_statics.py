@@ -226,3 +226,14 @@ def test_taut_and_slack_inclined_pins_converge_from_the_default_start() -> None:
             model, CableEnd("pinned", position=[0.0, 0.0, 0.0]), CableEnd("pinned", position=far)
         )
         assert solution.residual_norm < 1e-6
+
+
+def test_catenary_convergence_order() -> None:
+    """Case 7: mid-span sag error against Irvine's catenary as elements double."""
+    params = CableParams(bending_stiffness=0.97097)
+    _, sag_ref = irvine_catenary(
+        150.0, params.length, params.wet_weight_per_length(WaterParams()), params.axial_stiffness
+    )
+    errors = np.array([abs(catenary(params, n)[1] - sag_ref) for n in (5, 10, 20)])
+    orders = np.log2(errors[:-1] / errors[1:])
+    assert np.all(orders > 3.0), orders

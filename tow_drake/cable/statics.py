@@ -27,7 +27,10 @@ Both ends held farther apart than ``L (1 + MAX_STATIC_STRAIN)`` raise ``ValueErr
 strain of 1 % is a tension of 0.01 EA (92 kN for the thesis cable), beyond the working
 load of any 41 mm tow cable and outside the small-strain elastic law. NaN inputs raise
 ``ValueError``; a Newton that fails at the smallest continuation step raises
-``RuntimeError`` naming the continuation parameter and residual.
+``RuntimeError`` naming the continuation parameter and residual. Known limit: a slack
+cable whose chord lies within about 30 degrees of the load direction (one pin nearly
+above the other) folds into a hairpin that the default start does not reach; pass an
+``initial`` configuration (e.g. from a continuation in the end position) for it.
 """
 
 from __future__ import annotations
@@ -111,7 +114,7 @@ def _catenary_guess(
             trial = np.array([0.0, 1.0, 0.0])
         across_unit = trial - (trial @ load_direction) * load_direction
         across_unit /= np.linalg.norm(across_unit)
-        span = 1e-3 * length
+        span = 0.1 * length
     else:
         across_unit = across / span
     target = np.sqrt(max(length**2 - drop**2, span**2 * (1 + 1e-9)))
