@@ -15,7 +15,6 @@ from __future__ import annotations
 import argparse
 import csv
 import os
-import tempfile
 import time
 from collections.abc import Callable, Sequence
 from pathlib import Path
@@ -28,6 +27,7 @@ import numpy as np
 
 from tow_drake import CableParams, WaterParams
 from tow_drake.cable import AncfCableModel
+from tow_drake.output import atomic_output_dir
 
 ELEMENT_COUNTS = (10, 20, 40, 80)
 
@@ -65,17 +65,6 @@ def time_kernel(num_elements: int, calls: int, repeats: int) -> dict[str, float]
     }
 
 
-def write_atomically(path: Path, writer: Callable[[Path], None]) -> None:
-    """Write through a temporary file in the same directory, then rename."""
-    with tempfile.NamedTemporaryFile(dir=path.parent, suffix=path.suffix, delete=False) as tmp:
-        temporary = Path(tmp.name)
-    try:
-        writer(temporary)
-        temporary.replace(path)
-    finally:
-        temporary.unlink(missing_ok=True)
-
-
 def main(argv: Sequence[str] | None = None) -> list[dict[str, float]]:
     """Run the timing and write the table and plot; returns the rows."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -93,7 +82,6 @@ def main(argv: Sequence[str] | None = None) -> list[dict[str, float]]:
     load = max(load_before, os.getloadavg()[0])
     for row in rows:
         row["load_average"] = load
-    args.output_dir.mkdir(parents=True, exist_ok=True)
 
     def write_csv(path: Path) -> None:
         with path.open("w", newline="") as handle:
@@ -119,8 +107,9 @@ def main(argv: Sequence[str] | None = None) -> list[dict[str, float]]:
         figure.savefig(path, format="png", dpi=120)
         plt.close(figure)
 
-    write_atomically(args.output_dir / "kernel_timings.csv", write_csv)
-    write_atomically(args.output_dir / "kernel_timings.png", write_plot)
+    with atomic_output_dir(args.output_dir) as scratch:
+        write_csv(scratch / "kernel_timings.csv")
+        write_plot(scratch / "kernel_timings.png")
     print(f"load average {load:.2f}")
     print("elements  force (us)  tangents (us)  mass (us)")
     for row in rows:
