@@ -70,3 +70,23 @@ def test_towing_rejects_bad_arguments(tmp_path):
     with pytest.raises(SystemExit):
         script.main(["--duration", "0", "--output-dir", str(tmp_path / "x")])
     assert not (tmp_path / "x").exists()
+
+
+def test_benchmark_quick_run_writes_its_table(tmp_path):
+    output = tmp_path / "bench_cable"
+    result = load_script("analysis/bench_cable.py").main(["--quick", "--output-dir", str(output)])
+    for name in ("bench_cable.md", "bench_cable.json", "profile.txt"):
+        assert (output / name).stat().st_size > 0, name
+    assert json.loads((output / "bench_cable.json").read_text())["dynamics"] == json.loads(
+        json.dumps(result["dynamics"])
+    )
+    forces = {row["elements"]: row for row in result["force_evaluation"]}
+    assert set(forces) == {10, 20} and all(row["force_us"] > 0 for row in forces.values())
+    ours = [row for row in result["dynamics"] if row["code"] == "tow_drake"]
+    case4 = [row for row in ours if row["case"] == "case4"]
+    assert all(row["energy_error_percent_mgL2"] < 0.02 for row in case4)
+    # The discrete 20 ms run agrees with the 5 ms reference to 1 mm after 0.5 s.
+    [discrete20] = [row for row in ours if row["mode"] == "discrete_20ms"]
+    assert discrete20["end_error_m"] < 1e-3
+    codes = {row["code"] for row in result["dynamics"]}
+    assert codes == {"tow_drake", "exudyn", "moordyn"}
