@@ -840,6 +840,7 @@ class AncfCableModel:
         self._q_buffer = np.zeros(self.num_coordinates)
         self._q_elements = self._element_view(self._q_buffer)  # (n, 4, 3) view
         self._q_points = np.zeros((n, ga + 2 * gb + gl, 3))
+        self._pending_tangent: tuple | None = None  # see _one_tangent
 
         # Index maps for banded assembly of element matrices (local (m, p) -> band row).
         m_idx, p_idx = np.meshgrid(np.arange(12), np.arange(12), indexing="ij")
@@ -1050,17 +1051,40 @@ class AncfCableModel:
 
         Includes the elastic, internal-damping and drag terms (the drag depends on q
         through the tangent direction and the stretch). ``v`` defaults to rest.
+        Both tangents come from one pass: a following :meth:`damping_banded` call with
+        the same arguments returns the damping of that pass without recomputing.
         """
-        return self.tangents(q, v, current)[0]
+        return self._one_tangent(0, q, v, current)
 
     def damping_banded(
         self, q: np.ndarray, v: np.ndarray | None = None, current: np.ndarray | None = None
     ) -> np.ndarray:
         """Tangent damping D = -df/dv in general banded form (23, N) (N s/m).
 
-        Drag and internal damping.
+        Drag and internal damping. See :meth:`stiffness_banded` on reuse.
         """
-        return self.tangents(q, v, current)[1]
+        return self._one_tangent(1, q, v, current)
+
+    def _one_tangent(
+        self, which: int, q: np.ndarray, v: np.ndarray | None, current: np.ndarray | None
+    ) -> np.ndarray:
+        """One of (K, D); keeps the other for one matching call."""
+        q = self._checked(q, "q")
+        v = np.zeros(self.num_coordinates) if v is None else self._checked(v, "v")
+        u = self.current if current is None else np.asarray(current, dtype=float)
+        pending = self._pending_tangent
+        self._pending_tangent = None
+        if (
+            pending is not None
+            and pending[0] == which
+            and np.array_equal(pending[1], q)
+            and np.array_equal(pending[2], v)
+            and np.array_equal(pending[3], u)
+        ):
+            return pending[4]
+        both = self.tangents(q, v, u)
+        self._pending_tangent = (1 - which, q.copy(), v.copy(), u.copy(), both[1 - which])
+        return both[which]
 
     def tangents(
         self,
