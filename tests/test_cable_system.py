@@ -238,3 +238,44 @@ def test_held_tie_force_on_light_body_is_unstable_at_50ms_and_lumped_body_is_not
     late = times > 8.0
     assert np.ptp(lumped[2, late]) < physical_swing
     np.testing.assert_allclose(lumped[:, -1], fine[:, -1], atol=2.0)  # (N)
+
+
+@pytest.mark.parametrize("with_body", [False, True], ids=["free-end", "lumped-end-body"])
+def test_linearize_matches_finite_differences(with_body):
+    """A, B from the analytic tangents against central differences of the derivatives.
+
+    About the static state of a cable streaming in a 1 m/s current (drag tangents non-zero),
+    pinned at end A. Relative tolerance 1e-5 of the largest entry (the differences carry
+    truncation error of order step^2).
+    """
+    params = CableParams(normal_drag_coefficient=1.2)
+    water = WaterParams(current=[1.0, 0.0, 0.0])
+    cable = AncfCable(params, 6, water, end_b=TowedBodyParams() if with_body else "free")
+    context = cable.CreateDefaultContext()
+    input_port = cable.GetInputPort("end_a_kinematics")
+    input_port.FixValue(context, np.zeros(6))
+    cable.solve_static(context)
+    a_matrix, b_matrix = cable.linearize(context)
+    state = context.get_continuous_state_vector().CopyToVector()
+    step = 1e-6
+    rng = np.random.default_rng(3)
+    for _ in range(3):
+        direction = rng.standard_normal(state.size)
+        derivatives = []
+        for sign in (1.0, -1.0):
+            probe = context.Clone()
+            probe.SetContinuousState(state + sign * step * direction)
+            derivatives.append(cable.EvalTimeDerivatives(probe).CopyToVector())
+        numeric = (derivatives[0] - derivatives[1]) / (2 * step)
+        analytic = a_matrix @ direction
+        assert np.abs(numeric - analytic).max() <= 1e-5 * np.abs(analytic).max()
+    direction = rng.standard_normal(6)
+    derivatives = []
+    for sign in (1.0, -1.0):
+        probe = context.Clone()
+        input_port.FixValue(probe, sign * step * direction)
+        derivatives.append(cable.EvalTimeDerivatives(probe).CopyToVector())
+    numeric = (derivatives[0] - derivatives[1]) / (2 * step)
+    analytic = b_matrix[:, :6] @ direction
+    assert np.abs(numeric - analytic).max() <= 1e-5 * np.abs(analytic).max()
+    assert not np.any(b_matrix[:, 6:])  # end B is not pinned

@@ -76,7 +76,7 @@ from pydrake.common.value import Value
 from pydrake.systems.framework import BasicVector, EventStatus, LeafSystem, ValueProducer
 
 from tow_drake._validation import require_in_range, require_non_negative, require_vector
-from tow_drake.cable.ancf import AncfCableModel, CableEnd
+from tow_drake.cable.ancf import AncfCableModel, CableEnd, banded_to_dense
 from tow_drake.cable.discrete import (
     BandedFactor,
     BandedMatrix,
@@ -816,6 +816,75 @@ class AncfCable(LeafSystem):
                 np.concatenate([q_static, v, np.zeros(n), end_forces.ravel()]),
             )
         return solution
+
+    # ------------------------------------------------------------------ linearisation
+    def linearize(self, context) -> tuple[np.ndarray, np.ndarray]:
+        """First-order Taylor model of the continuous mode from the analytic tangents.
+
+        ``d(dx)/dt = A dx + B du`` about the state and inputs in ``context``, with the state
+        ``x = [q, v]`` of the continuous mode (its prescribed coordinates, overridden by the
+        inputs, have zero rows and columns) and ``u = [end_a_kinematics (6),
+        end_b_kinematics (6)]`` (columns of an end that is not pinned are zero):
+
+            A = [[0, P], [-M_ff^-1 K_f, -M_ff^-1 D_f]],  B = [[0], [-M_ff^-1 [K_fc, D_fc]]],
+
+        with ``P`` the projector on the free coordinates and ``K = -df/dq``, ``D = -df/dv``
+        (elastic, internal damping, drag, lumped end bodies). The derivative of the
+        configuration-dependent added mass times the acceleration is dropped: exact at a
+        static state (a = 0), which is where one linearises.
+
+        Drake's ``Linearize`` / ``FirstOrderTaylorApproximation`` do not apply to this
+        system: they need an AutoDiffXd instantiation, and the kernel's compiled (numba)
+        force path is float only. Use this method (or finite differences of
+        ``EvalTimeDerivatives``) instead; for a whole Diagram, splice these blocks in.
+
+        Parameters
+        ----------
+        context : Context
+            This system's context (continuous mode; pinned ends' inputs fixed or connected).
+
+        Returns
+        -------
+        A : ndarray, shape (2 N, 2 N)
+        B : ndarray, shape (2 N, 12)
+
+        Raises
+        ------
+        ValueError
+            In the discrete mode (``time_step > 0``).
+        """
+        if self.time_step > 0.0:
+            raise ValueError(
+                f"linearize needs the continuous mode (time_step = 0), got time_step = "
+                f"{self.time_step} s"
+            )
+        n = self.num_coordinates
+        q, v = self._state_q_v(context)
+        self._impose_pinned_ends(context, q, v)
+        current = np.array(self._current(context), dtype=float)
+        stiffness_banded, damping_banded = self.total_tangents(q, v, current)
+        stiffness = banded_to_dense(stiffness_banded, _BANDWIDTH, _BANDWIDTH)
+        damping = banded_to_dense(damping_banded, _BANDWIDTH, _BANDWIDTH)
+        mass = banded_to_dense(self._mass_general(q), _BANDWIDTH, _BANDWIDTH)
+        free = np.flatnonzero(self._free_mask)
+        mass_free = mass[np.ix_(free, free)]
+        a_matrix = np.zeros((2 * n, 2 * n))
+        a_matrix[free, n + free] = 1.0
+        rows = n + free
+        a_matrix[np.ix_(rows, free)] = -np.linalg.solve(mass_free, stiffness[np.ix_(free, free)])
+        a_matrix[np.ix_(rows, n + free)] = -np.linalg.solve(mass_free, damping[np.ix_(free, free)])
+        b_matrix = np.zeros((2 * n, 12))
+        for end in range(2):
+            if self._end_kinds[end] != END_PINNED:
+                continue
+            tied = self._end_position_indices[end]
+            b_matrix[rows, 6 * end : 6 * end + 3] = -np.linalg.solve(
+                mass_free, stiffness[np.ix_(free, tied)]
+            )
+            b_matrix[rows, 6 * end + 3 : 6 * end + 6] = -np.linalg.solve(
+                mass_free, damping[np.ix_(free, tied)]
+            )
+        return a_matrix, b_matrix
 
     # ------------------------------------------------------------------ energy
     def mechanical_energy(self, context) -> dict[str, float]:
