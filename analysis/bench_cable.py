@@ -40,6 +40,7 @@ from pydrake.systems.analysis import ResetIntegratorFromFlags, Simulator
 
 from tow_drake import AncfCable, CableParams, WaterParams
 from tow_drake.cable.ancf import AncfCableModel
+from tow_drake.output import atomic_output_dir
 
 CASE5_PARAMS = {"normal_drag_coefficient": 1.2, "tangential_drag_coefficient": 0.01}
 CASE5_RELEASE_ANGLE = math.radians(45.0)  # (rad) start: straight, at rest
@@ -590,20 +591,10 @@ def run(quick: bool, output_dir: Path, peers: bool = True) -> dict:
         references[("case5_steady", n)] = CASE5_PODE_END
     add_errors(rows, references)
     result = {"load_average": load, "force_evaluation": force_rows, "dynamics": rows}
-    output_dir = Path(output_dir)
-    output_dir.parent.mkdir(parents=True, exist_ok=True)
-    staging = Path(tempfile.mkdtemp(prefix=f".{output_dir.name}.", dir=output_dir.parent))
-    try:
-        (staging / "bench_cable.md").write_text(markdown(force_rows, rows, load), encoding="utf-8")
-        (staging / "bench_cable.json").write_text(json.dumps(result, indent=2), encoding="utf-8")
-        (staging / "profile.txt").write_text(profile_text, encoding="utf-8")
-        staging.chmod(0o755)
-        if output_dir.exists():
-            shutil.rmtree(output_dir)
-        staging.rename(output_dir)
-    except BaseException:
-        shutil.rmtree(staging, ignore_errors=True)
-        raise
+    with atomic_output_dir(output_dir) as scratch:
+        (scratch / "bench_cable.md").write_text(markdown(force_rows, rows, load), encoding="utf-8")
+        (scratch / "bench_cable.json").write_text(json.dumps(result, indent=2), encoding="utf-8")
+        (scratch / "profile.txt").write_text(profile_text, encoding="utf-8")
     return result
 
 

@@ -25,8 +25,6 @@ Run ``python diagrams/cable_towing.py --duration 1`` for a short run.
 
 import argparse
 import json
-import shutil
-import tempfile
 import time
 from pathlib import Path
 
@@ -36,14 +34,16 @@ matplotlib.use("Agg")
 
 import matplotlib.pyplot as plt
 import numpy as np
-from pydrake.geometry import Cylinder, Rgba, Sphere, StartMeshcat
-from pydrake.math import RigidTransform, RotationMatrix
+from pydrake.geometry import Rgba
+from pydrake.math import RotationMatrix
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput, TrajectorySource
 from pydrake.trajectories import PiecewisePolynomial
 
 from tow_drake import AncfCable, CableParams, WaterParams
+from tow_drake.animation import MeshcatRecorder
+from tow_drake.output import atomic_output_dir
 from tow_drake.towed_body import TowedBodyParams
 
 LOG_PERIOD = 0.1  # (s)
@@ -53,11 +53,6 @@ CABLE_RGBA = Rgba(0.9, 0.6, 0.1, 1.0)
 BODY_RGBA = Rgba(0.8, 0.1, 0.1, 1.0)
 TOW_RGBA = Rgba(0.1, 0.3, 0.9, 1.0)
 DISPLAY_CABLE_RADIUS = 0.4  # (m) thicker than the 41 mm cable, to be seen at 200 m
-
-
-def ned_to_display(points: np.ndarray) -> np.ndarray:
-    """NED (x north, y east, z down) to Drake's display frame (z up): (x, -y, -z)."""
-    return np.asarray(points) * np.array([1.0, -1.0, -1.0])
 
 
 def simulate(
@@ -166,40 +161,34 @@ def plot_results(result: dict, output_dir: Path) -> None:
 
 def write_animation(result: dict, path: Path, frames_per_second: float = 10.0) -> None:
     """Record the cable as one cylinder per element in Meshcat; write StaticHtml."""
-    meshcat = StartMeshcat()
-    meshcat.Delete()
-    nodes = ned_to_display(result["nodes"])
+    recorder = MeshcatRecorder(frames_per_second=frames_per_second)
+    nodes = result["nodes"]
     num_elements = nodes.shape[1] - 1
-    length = result["element_length"]
     for element in range(num_elements):
-        meshcat.SetObject(
-            f"/cable/element_{element}", Cylinder(DISPLAY_CABLE_RADIUS, length), CABLE_RGBA
+        recorder.add_cylinder(
+            f"cable/element_{element}", DISPLAY_CABLE_RADIUS, result["element_length"], CABLE_RGBA
         )
-    meshcat.SetObject("/tow_point", Sphere(1.5), TOW_RGBA)
+    recorder.add_sphere("tow_point", 1.5, TOW_RGBA)
     if result["end_body"]:
-        meshcat.SetObject("/end_body", Sphere(2.0), BODY_RGBA)
+        recorder.add_sphere("end_body", 2.0, BODY_RGBA)
     times = result["time"]
-    frames = np.arange(0.0, times[-1] + 1e-9, 1.0 / frames_per_second)
-    meshcat.StartRecording(frames_per_second, set_visualizations_while_recording=False)
-    for frame_time in frames:
-        index = int(np.searchsorted(times, frame_time - 1e-9))
-        index = min(index, len(times) - 1)
+    recorder.start()
+    for frame_time in np.arange(0.0, times[-1] + 1e-9, 1.0 / frames_per_second):
+        index = min(int(np.searchsorted(times, frame_time - 1e-9)), len(times) - 1)
         shape = nodes[index]
         for element in range(num_elements):
-            chord = shape[element + 1] - shape[element]
-            # A Cylinder's axis is its z: rotate z onto the chord.
-            rotation = RotationMatrix.MakeFromOneVector(chord, 2)
-            meshcat.SetTransform(
-                f"/cable/element_{element}",
-                RigidTransform(rotation, 0.5 * (shape[element] + shape[element + 1])),
-                time_in_recording=float(frame_time),
+            # A cylinder's axis is its body z: turn z onto the element's chord (NED).
+            rotation = RotationMatrix.MakeFromOneVector(shape[element + 1] - shape[element], 2)
+            recorder.set_pose(
+                f"cable/element_{element}",
+                frame_time,
+                0.5 * (shape[element] + shape[element + 1]),
+                rotation.matrix(),
             )
-        meshcat.SetTransform("/tow_point", RigidTransform(shape[0]), float(frame_time))
+        recorder.set_pose("tow_point", frame_time, shape[0])
         if result["end_body"]:
-            meshcat.SetTransform("/end_body", RigidTransform(shape[-1]), float(frame_time))
-    meshcat.StopRecording()
-    meshcat.PublishRecording()
-    path.write_text(meshcat.StaticHtml(), encoding="utf-8")
+            recorder.set_pose("end_body", frame_time, shape[-1])
+    recorder.save(path)
 
 
 def run(args: argparse.Namespace) -> dict:
@@ -229,21 +218,11 @@ def run(args: argparse.Namespace) -> dict:
         "reference_end_m": list(result["reference_end"]),
         "real_time_factor": args.duration / result["wall_time"],
     }
-    output_dir = Path(args.output_dir)
-    output_dir.parent.mkdir(parents=True, exist_ok=True)
-    staging = Path(tempfile.mkdtemp(prefix=f".{output_dir.name}.", dir=output_dir.parent))
-    try:
-        plot_results(result, staging)
+    with atomic_output_dir(args.output_dir) as scratch:
+        plot_results(result, scratch)
         if not args.no_animation:
-            write_animation(result, staging / "animation.html")
-        (staging / "summary.json").write_text(json.dumps(summary, indent=2), encoding="utf-8")
-        staging.chmod(0o755)
-        if output_dir.exists():
-            shutil.rmtree(output_dir)
-        staging.rename(output_dir)
-    except BaseException:
-        shutil.rmtree(staging, ignore_errors=True)
-        raise
+            write_animation(result, scratch / "animation.html")
+        (scratch / "summary.json").write_text(json.dumps(summary, indent=2), encoding="utf-8")
     return summary
 
 
