@@ -237,3 +237,31 @@ def test_catenary_convergence_order() -> None:
     errors = np.array([abs(catenary(params, n)[1] - sag_ref) for n in (5, 10, 20)])
     orders = np.log2(errors[:-1] / errors[1:])
     assert np.all(orders > 3.0), orders
+
+
+TENSION_TOL = 0.5  # (N) on tensions of 197-407 N along the catenary
+
+
+def test_catenary_tension_along_the_cable() -> None:
+    """T(s) = sqrt(H^2 + (V - w s)^2) on an elastic catenary (H, V at end A)."""
+    params = CableParams(bending_stiffness=0.97097)
+    water = WaterParams()
+    model = AncfCableModel(params, 20, water)
+    solution = solve_static(
+        model,
+        CableEnd("pinned", position=[0.0, 0.0, 0.0]),
+        CableEnd("pinned", position=[150, 0, 0]),
+    )
+    horizontal, vertical = solution.end_a_force[0], solution.end_a_force[2]
+    w = params.wet_weight_per_length(water)
+
+    def exact(arc: np.ndarray) -> np.ndarray:
+        return np.sqrt(horizontal**2 + (vertical - w * arc) ** 2)
+
+    arc, tension = model.tension_at_gauss_points(solution.q)
+    assert np.max(np.abs(tension - exact(arc))) < TENSION_TOL
+    nodes = model.tension_at_nodes(solution.q)
+    assert np.max(np.abs(nodes - exact(model.node_arc_lengths()))) < 2.0 * TENSION_TOL
+    # The reaction at the pin is the end tension.
+    assert np.linalg.norm(solution.end_a_force) == pytest.approx(exact(np.array(0.0)), rel=1e-12)
+    assert nodes[0] == pytest.approx(np.linalg.norm(solution.end_a_force), abs=TENSION_TOL)

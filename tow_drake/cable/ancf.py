@@ -820,6 +820,11 @@ class AncfCableModel:
         xi_a, w_a = _gauss(n_axial)
         # N at the axial points = EA (A eps) (+ c_a A eps_dot); see _strain_operator.
         self._strain_operator_T = _strain_operator(xi_a, w_a, axial_stabilization).T.copy()
+        self._axial_xi = xi_a
+        # Linear least-squares fit of point values, evaluated at xi = 0 and 1: (g, 2).
+        basis = np.vander(2.0 * xi_a - 1.0, 2, increasing=True)
+        fit = np.linalg.solve((basis.T * w_a) @ basis, basis.T * w_a)  # (2, g)
+        self._axial_end_extrapolation = (np.array([[1.0, -1.0], [1.0, 1.0]]) @ fit).T.copy()
         xi_b, w_b = _gauss(n_bending)
         xi_l, w_l = _gauss(n_load)
         _, ds_a, _ = _hermite(xi_a, l)
@@ -1211,32 +1216,51 @@ class AncfCableModel:
         xi = s / self.element_length - element
         return element, xi
 
-    def tension_at_nodes(self, q: np.ndarray) -> np.ndarray:
-        """Axial tension EA (|r'_i| - 1) from the node gradients, shape (n + 1,) (N).
-
-        Elastic part only. Pair with :meth:`node_arc_lengths`. The end values come from
-        the interpolated strain; the force on an attached body is best read from the
-        reaction (the generalized force at the end's coordinates).
-        """
-        gradients = np.asarray(q, dtype=float).reshape(self.num_nodes, 2, 3)[:, 1]
-        return self.axial_stiffness * (np.linalg.norm(gradients, axis=1) - 1.0)
+    def _assumed_strain(self, q: np.ndarray) -> np.ndarray:
+        """Assumed axial strain A eps at the axial Gauss points, shape (n, g) (-)."""
+        self._load_inputs(self._checked(q, "q"))
+        a = self._q_points[:, : self._num_axial_points]
+        return (np.linalg.norm(a, axis=-1) - 1.0) @ self._strain_operator_T
 
     def tension_at_gauss_points(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Axial tension at the axial Gauss points, where it is most accurate.
+        """Axial tension EA (A eps) at the axial Gauss points (elastic part).
+
+        This is the axial force that enters the equilibrium. The raw strain
+        ``|r'| - 1`` at a point is not: in a curved element it carries the parasitic
+        component the assumed strain removes (3e-4 against a true 2e-5 to 4e-5 in the
+        catenary of case 2), and so do the nodal gradients' lengths.
 
         Returns
         -------
         arc_length : ndarray, shape (n * g,)
             Unstretched arc length from end A (m).
         tension : ndarray, shape (n * g,)
-            EA eps (N), elastic part only.
+            Tension (N).
         """
-        self._load_inputs(q)
-        a = self._q_points[:, self._slice_load]
-        tension = self.axial_stiffness * (np.linalg.norm(a, axis=-1) - 1.0)
-        xi = self._load_xi
-        arc = (np.arange(self.num_elements)[:, None] + xi[None, :]) * self.element_length
+        tension = self.axial_stiffness * self._assumed_strain(q)
+        arc = (np.arange(self.num_elements)[:, None] + self._axial_xi[None, :]) * (
+            self.element_length
+        )
         return arc.ravel(), tension.ravel()
+
+    def tension(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Axial tension along the cable: same as :meth:`tension_at_gauss_points`."""
+        return self.tension_at_gauss_points(q)
+
+    def tension_at_nodes(self, q: np.ndarray) -> np.ndarray:
+        """Axial tension at the nodes, shape (n + 1,) (N); pair with :meth:`node_arc_lengths`.
+
+        Each element's assumed (linear) strain extrapolated to its ends, averaged at the
+        interior nodes. The force on an attached body is best read from the reaction
+        (the generalized force at the end's coordinates), not from this.
+        """
+        strain = self._assumed_strain(q)  # (n, g)
+        ends = strain @ self._axial_end_extrapolation  # (n, 2): at xi = 0 and 1
+        tension = np.empty(self.num_nodes)
+        tension[0] = ends[0, 0]
+        tension[-1] = ends[-1, 1]
+        tension[1:-1] = 0.5 * (ends[:-1, 1] + ends[1:, 0])
+        return self.axial_stiffness * tension
 
     def straight_configuration(self, start: Sequence[float], end: Sequence[float]) -> np.ndarray:
         """Coordinates of the cable straight from ``start`` (node 0) to ``end`` (node n).
@@ -1286,10 +1310,6 @@ class AncfCableModel:
         e = int(element[0])
         out[6 * e : 6 * e + 12] = np.kron(s[0], value)
         return out
-
-    def tension(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Axial tension along the cable: same as :meth:`tension_at_gauss_points`."""
-        return self.tension_at_gauss_points(q)
 
     def elastic_energy(self, q: np.ndarray) -> float:
         """Strain energy 1/2 int (EA eps^2 + EI kappa^2) dx (J)."""
