@@ -338,7 +338,7 @@ def run_exudyn(case: str, num_elements: int, time_step: float, duration: float) 
     settings.timeIntegration.verboseMode = 0
     settings.displayStatistics = False
     settings.displayComputationTime = False
-    settings.solutionSettings.writeSolutionToFile = False
+    settings.solution.file.write = False  # no solution file
     start_time = time.perf_counter()
     success = mbs.SolveDynamic(settings)
     wall = time.perf_counter() - start_time

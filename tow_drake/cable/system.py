@@ -54,9 +54,14 @@ on its state only, so the loop is no algebraic loop. With ``time_step > 0`` the 
 outputs come from the discrete state only (no feedthrough at all), sampled and held for
 one step: this explicit coupling is stable when the tie frequency
 ``omega = sqrt(EA / (l_e m_body))`` satisfies ``omega h`` below about 1 (the 6950 kg
-towing vehicle: 11.5 rad/s, any step to 50 ms; the 416 kg towfish: 47 rad/s, unstable
-above about 20 ms). A light body at a cable step of 20-50 ms must therefore be the lumped
-end body above (stable at any step: its translation is implicit with the cable).
+towing vehicle: 11.5 rad/s, any step to 50 ms; the 416 kg towfish as a point body:
+47 rad/s, measured stable at 10 and 20 ms and unstable at 50 ms). For a 6-DOF vehicle
+whose tow point is off its centre of mass use the effective mass at the tow point,
+about ``1 / (1/m + r^2 / I)`` (lever r, pitch or yaw inertia I), which is smaller. A light
+body at a cable step of 20-50 ms must therefore be the lumped end body above (stable at
+any step: its translation is implicit with the cable), or the step must be shortened.
+Drake's ``Linearize`` does not apply (the compiled kernel has no AutoDiffXd path): use
+:meth:`AncfCable.linearize`.
 
 Modes
 -----
@@ -95,6 +100,7 @@ END_BODY = "body"
 _COORDINATES_PER_NODE = 6
 _BANDWIDTH = 11
 _MASS_CHECK_INTERVAL = 4  # steps between checks of the tangents' turn (added mass update)
+_FULL_CHECK_INTERVAL = 10  # discrete steps between stretch / speed checks (NaN: every step)
 
 
 class CableDivergenceError(RuntimeError):
@@ -169,7 +175,10 @@ class AncfCable(LeafSystem):
     max_strain : float
         Axial strain above which the state is declared diverged (-). Default 0.1.
     max_node_speed : float
-        Node speed above which the state is declared diverged (m/s). Default 500.
+        Node speed above which the state is declared diverged (m/s). Default 500. Both
+        are checked after every accepted step of the continuous mode and every 10 steps of
+        the discrete mode (non-finite values at every step); a violation raises
+        :class:`CableDivergenceError` naming the time and the element or node.
     added_mass : {"normal", "isotropic", "none"}
         How the normal added mass enters M (see :class:`AncfCableModel`). With "normal",
         M depends on the tangents: the continuous mode evaluates M(q) at every call; the
@@ -214,6 +223,7 @@ class AncfCable(LeafSystem):
         )
         self._mass_tangents: np.ndarray | None = None
         self._mass_check_countdown = 0
+        self._steps_since_check = 0
         self.tension_arc_lengths = self.model.tension_at_gauss_points(
             self.model.straight_configuration(np.zeros(3), np.array([params.length, 0, 0]))
         )[0]
@@ -392,7 +402,7 @@ class AncfCable(LeafSystem):
     def _current(self, context) -> np.ndarray:
         if self._current_input.HasValue(context):
             current = self._current_input.Eval(context)
-            if not np.all(np.isfinite(current)):
+            if not np.isfinite(current.sum()):  # NaN or inf anywhere
                 raise ValueError(
                     f"AncfCable input 'current' must be finite [m/s], got {current} "
                     f"at t = {context.get_time():.6g} s"
@@ -408,7 +418,7 @@ class AncfCable(LeafSystem):
                 f"'{port.get_name()}' (6: position [m], velocity [m/s], world NED)"
             )
         kinematics = port.Eval(context)
-        if not np.all(np.isfinite(kinematics)):
+        if not np.isfinite(kinematics.sum()):  # NaN or inf anywhere
             raise ValueError(
                 f"AncfCable input '{port.get_name()}' must be finite [m, m/s], got "
                 f"{kinematics} at t = {context.get_time():.6g} s"
@@ -421,7 +431,7 @@ class AncfCable(LeafSystem):
             port = self._applied_force_inputs[end]
             if self._end_kinds[end] == END_BODY and port.HasValue(context):
                 value = port.Eval(context)
-                if not np.all(np.isfinite(value)):
+                if not np.isfinite(value.sum()):  # NaN or inf anywhere
                     raise ValueError(
                         f"AncfCable input '{port.get_name()}' must be finite [N], got {value} "
                         f"at t = {context.get_time():.6g} s"
@@ -528,7 +538,7 @@ class AncfCable(LeafSystem):
         applied = self._applied_forces(context)
         force = self.total_force(q, v, current, applied)
         a, inertia = self._accelerations(q, force)
-        if not np.all(np.isfinite(a)):
+        if not np.isfinite(a.sum()):  # NaN or inf anywhere
             self._raise_divergence(context.get_time(), q, v, a)
         end_forces = self._end_forces_from_balance(inertia, force, a, v, current, applied)
         abstract_value.set_value(_Dynamics(q=q, v=v, a=a, force=force, end_forces=end_forces))
@@ -596,7 +606,12 @@ class AncfCable(LeafSystem):
                 f"AncfCable diverged in the step from t = {time:.6g} s: {error} "
                 f"(worst at node {node}, arc length {node * self.element_length:.4g} m)"
             ) from error
-        self._check_state(time + self.time_step, result.q, result.v)
+        self._steps_since_check += 1
+        if self._steps_since_check >= _FULL_CHECK_INTERVAL or not np.isfinite(
+            result.q.sum() + result.v.sum()
+        ):
+            self._steps_since_check = 0
+            self._check_state(time + self.time_step, result.q, result.v)
         alpha_m = self._stepper.coefficients.alpha_m
         acceleration_alpha = (1.0 - alpha_m) * result.a + alpha_m * np.where(
             self._free_mask, a0, 0.0
