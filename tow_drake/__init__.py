@@ -5,6 +5,7 @@ controllers), then assembly and analysis (diagrams, statics, linearisation, syst
 identification), then presentation (plots, animation, scripts).
 """
 
+from tow_drake.autopilot import AutopilotGains, PdAutopilot
 from tow_drake.cable import AncfCable
 from tow_drake.params import (
     ActuatorParams,
@@ -16,7 +17,14 @@ from tow_drake.params import (
 )
 from tow_drake.ship_roll import ShipHeaveRollPitch, ShipParams, ShipRoll
 from tow_drake.towed_body import TowedBody, TowedBodyParams
-from tow_drake.vehicle import MarineVehicle, MarineVehicle_
+from tow_drake.towed_system import (
+    Scenario,
+    TowSystem,
+    build_tow_system,
+    set_initial_state,
+    solve_statics,
+)
+from tow_drake.vehicle import MarineVehicle, MarineVehicle_, trim_straight_run
 from tow_drake.waves import (
     IrregularSeaParams,
     JonswapParams,
@@ -29,16 +37,20 @@ from tow_drake.waves import (
 __all__ = [
     "ActuatorParams",
     "AncfCable",
+    "AutopilotGains",
     "CableParams",
     "HullCoefficients",
     "IrregularSeaParams",
     "JonswapParams",
     "MarineVehicle",
     "MarineVehicle_",
+    "PdAutopilot",
     "RegularWaveParams",
+    "Scenario",
     "ShipHeaveRollPitch",
     "ShipParams",
     "ShipRoll",
+    "TowSystem",
     "TowedBody",
     "TowedBodyParams",
     "VehicleParams",
@@ -46,5 +58,9 @@ __all__ = [
     "WaveElevationSource",
     "WaveField",
     "WaveLoadSource",
+    "build_tow_system",
     "load_params",
+    "set_initial_state",
+    "solve_statics",
+    "trim_straight_run",
 ]

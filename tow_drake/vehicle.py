@@ -31,6 +31,7 @@ mass and is moved to the body origin by the parallel-axis theorem (Fossen 2021, 
 from dataclasses import dataclass
 
 import numpy as np
+from pydrake.autodiffutils import AutoDiffXd
 from pydrake.systems.framework import BasicVector_, LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 from scipy.optimize import fsolve
@@ -89,9 +90,9 @@ def rigid_body_mass_matrix(params: VehicleParams) -> np.ndarray:
     return np.block([[m * np.eye(3), -m * S], [m * S, inertia_origin]])
 
 
-@TemplateSystem.define("MarineVehicle_")
+@TemplateSystem.define("MarineVehicle_", T_list=[float, AutoDiffXd])
 def MarineVehicle_(T):
-    """Scalar-type template of :class:`MarineVehicle` (float, AutoDiffXd, Expression)."""
+    """Scalar-type template of :class:`MarineVehicle` (float and AutoDiffXd)."""
 
     class Impl(LeafSystem_[T]):
         """A 6-DOF marine vehicle in Fossen's form; see the module docstring.

@@ -1,0 +1,227 @@
+"""A classical PD autopilot for depth, heading and speed of a marine vehicle.
+
+Cascaded depth control and direct heading control, in the usual AUV form (Fossen 2021,
+Section 15.3; Prestero 2001, Section 5):
+
+    theta_d = sat(-k_z (z_d - z) - k_zi ∫ (z_d - z) dt, theta_max)   (depth -> pitch command)
+    delta_s = k_theta (theta - theta_d) + k_q q               (stern plane / elevator)
+    delta_r = k_psi wrap(psi - psi_d) + k_r r                 (rudder)
+    T       = T_ff(u_d) + k_u (u_d - u) + k_i ∫ (u_d - u) dt   (thrust, with a propeller)
+
+The signs follow :class:`~tow_drake.vehicle.MarineVehicle`: a positive stern plane pitches
+the nose down, a positive rudder turns to port. T_ff(u) = -X_u|u| u^2 is the hull's own
+drag; the integral term takes up the rest (a tow cable's drag). The depth integral takes up
+the trim (net buoyancy, the cable's pull). Both integrators stop while their command is
+saturated (anti-windup by conditional integration).
+
+Symbols: z, theta, psi, u, q, r as in SNAME; subscript d for a command.
+"""
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from pydrake.autodiffutils import AutoDiffXd
+from pydrake.systems.framework import BasicVector_, LeafSystem_
+from pydrake.systems.scalar_conversion import TemplateSystem
+
+from tow_drake._validation import require_in_range, require_non_negative
+
+
+@dataclass
+class AutopilotGains:
+    """Gains of :class:`PdAutopilot` (SI; angles in rad).
+
+    Attributes
+    ----------
+    depth : float
+        k_z, pitch command per metre of depth error (rad/m). Default 0.08.
+    depth_integral : float
+        k_zi (rad/(m s)). Default 0.004.
+    max_pitch_command : float
+        theta_max (rad). Default 0.26 (15 deg).
+    pitch : float
+        k_theta (-). Default 2.0.
+    pitch_rate : float
+        k_q (s). Default 2.0.
+    heading : float
+        k_psi (-). Default 1.5.
+    yaw_rate : float
+        k_r (s). Default 3.0.
+    speed : float
+        k_u (N s/m). Default 2000.
+    speed_integral : float
+        k_i (N/m). Default 200.
+    """
+
+    depth: float = 0.08
+    depth_integral: float = 0.004
+    max_pitch_command: float = 0.26
+    pitch: float = 2.0
+    pitch_rate: float = 2.0
+    heading: float = 1.5
+    yaw_rate: float = 3.0
+    speed: float = 2000.0
+    speed_integral: float = 200.0
+
+    def __post_init__(self) -> None:
+        for name in (
+            "depth",
+            "depth_integral",
+            "pitch",
+            "pitch_rate",
+            "heading",
+            "yaw_rate",
+            "speed",
+        ):
+            setattr(self, name, require_non_negative(f"AutopilotGains.{name}", getattr(self, name)))
+        self.speed_integral = require_non_negative(
+            "AutopilotGains.speed_integral", self.speed_integral
+        )
+        self.max_pitch_command = require_in_range(
+            "AutopilotGains.max_pitch_command", self.max_pitch_command, 0.0, 1.2, "rad"
+        )
+
+
+def _wrap_angle(angle):
+    """Wrap to (-pi, pi] for float; AutoDiff values pass through (small errors only)."""
+    if isinstance(angle, float | np.floating):
+        return (angle + math.pi) % (2 * math.pi) - math.pi
+    return angle
+
+
+@TemplateSystem.define("PdAutopilot_", T_list=[float, AutoDiffXd])
+def PdAutopilot_(T):
+    """Scalar-type template of :class:`PdAutopilot`."""
+
+    class Impl(LeafSystem_[T]):
+        """PD depth and heading autopilot with PI speed control; see the module docstring.
+
+        .. pydrake_system::
+
+            name: PdAutopilot
+            input_ports:
+            - vehicle_state
+            - reference
+            output_ports:
+            - actuator_command
+
+        Ports
+        -----
+        vehicle_state : input, size 12
+            [eta, nu] from ``MarineVehicle``'s ``state`` output.
+        reference : input, size 3
+            [depth z_d (m), heading psi_d (rad), speed u_d (m/s)].
+        actuator_command : output, size 3 (with propeller) or 2
+            For ``MarineVehicle``'s ``actuator_command`` input.
+
+        Parameters
+        ----------
+        gains : AutopilotGains
+        has_propeller : bool
+            Whether the vehicle has a thrust command (adds the speed integrator state).
+        hull_drag : float
+            X_u|u| of the vehicle (kg/m), negative: thrust feedforward.
+        max_thrust, max_reverse_thrust : float
+            Thrust limits for the anti-windup (N).
+        """
+
+        def _construct(
+            self,
+            gains: AutopilotGains | None = None,
+            has_propeller: bool = True,
+            hull_drag: float = 0.0,
+            max_thrust: float = math.inf,
+            max_reverse_thrust: float = math.inf,
+            converter=None,
+        ):
+            LeafSystem_[T].__init__(self, converter)
+            self.gains = AutopilotGains() if gains is None else gains
+            self.has_propeller = has_propeller
+            self.hull_drag = float(hull_drag)
+            self.max_thrust = float(max_thrust)
+            self.max_reverse_thrust = float(max_reverse_thrust)
+            self._state_input = self.DeclareVectorInputPort("vehicle_state", 12)
+            self._reference_input = self.DeclareVectorInputPort("reference", 3)
+            # integrals of the depth error (m s) and, with a propeller, speed error (m)
+            self.DeclareContinuousState(2 if has_propeller else 1)
+            self.DeclareVectorOutputPort(
+                "actuator_command", 3 if has_propeller else 2, self._calc_command
+            )
+
+        def _construct_copy(self, other, converter=None):
+            Impl._construct(
+                self,
+                other.gains,
+                other.has_propeller,
+                other.hull_drag,
+                other.max_thrust,
+                other.max_reverse_thrust,
+                converter=converter,
+            )
+
+        @classmethod
+        def for_vehicle(cls, vehicle, gains: AutopilotGains | None = None):
+            """An autopilot with the feedforward and limits of ``vehicle``."""
+            actuators = vehicle.params.actuators
+            return cls(
+                gains,
+                vehicle.has_propeller,
+                vehicle.hull.surge_drag,
+                actuators.max_thrust,
+                actuators.max_reverse_thrust,
+            )
+
+        def _thrust(self, context, x, reference):
+            g = self.gains
+            u_d = reference[2]
+            integral = context.get_continuous_state_vector()[1]
+            return (
+                -self.hull_drag * u_d * abs(u_d)
+                + g.speed * (u_d - x[6])
+                + (g.speed_integral * integral)
+            )
+
+        def _pitch_command(self, context, x, z_d):
+            depth_integral = context.get_continuous_state_vector()[0]
+            return -self.gains.depth * (z_d - x[2]) - self.gains.depth_integral * depth_integral
+
+        def _calc_command(self, context, output: BasicVector_[T]):
+            g = self.gains
+            x = self._state_input.Eval(context)
+            reference = self._reference_input.Eval(context)
+            z_d, psi_d = reference[0], reference[1]
+            pitch_command = self._pitch_command(context, x, z_d)
+            limit = g.max_pitch_command
+            pitch_command = min(max(pitch_command, -limit), limit)
+            plane = g.pitch * (x[4] - pitch_command) + g.pitch_rate * x[10]
+            rudder = g.heading * _wrap_angle(x[5] - psi_d) + g.yaw_rate * x[11]
+            if self.has_propeller:
+                output.SetFromVector([self._thrust(context, x, reference), rudder, plane])
+            else:
+                output.SetFromVector([rudder, plane])
+
+        def DoCalcTimeDerivatives(self, context, derivatives):
+            x = self._state_input.Eval(context)
+            reference = self._reference_input.Eval(context)
+            depth_error = reference[0] - x[2]
+            pitch_command = self._pitch_command(context, x, reference[0])
+            limit = self.gains.max_pitch_command
+            depth_saturated = (pitch_command >= limit and depth_error < 0) or (
+                pitch_command <= -limit and depth_error > 0
+            )
+            rates = [0.0 * depth_error if depth_saturated else depth_error]
+            if self.has_propeller:
+                error = reference[2] - x[6]
+                thrust = self._thrust(context, x, reference)
+                saturated = (thrust >= self.max_thrust and error > 0) or (
+                    thrust <= -self.max_reverse_thrust and error < 0
+                )
+                rates.append(0.0 * error if saturated else error)
+            derivatives.get_mutable_vector().SetFromVector(rates)
+
+    return Impl
+
+
+PdAutopilot = PdAutopilot_[None]
+"""The float instantiation."""
