@@ -50,6 +50,15 @@ is integrated exactly. Bending uses ``bending_gauss_points`` = 3 and the distrib
 (4 points). With 8 elements the cantilever tip is within 2.2e-4 of the extensible elastica,
 and the first five string frequencies with 20 elements within 2.4e-6.
 
+The price of the stabilisation is one weak mode: the nodal gradient lengths breathing in
+the removed strain pattern, which moves no node (only the interior points, axially). At
+``beta = 1e-4`` it lies at 2.4 Hz with 20 elements (4.8 Hz with 40), below the first
+axial mode of the 200 m cable (5.8 Hz); a larger ``beta`` moves it up (7.6 Hz at 1e-3,
+24 Hz at 1e-2 with 20 elements) at the cost of some locking (case-2 sag error 0.09, 0.32,
+0.52 mm; 8-element cantilever 2.2e-4, 2.6e-4, 3.8e-4 from the extensible elastica). Read
+the tension from the assumed strain (:meth:`AncfCableModel.tension_at_gauss_points`): the
+raw ``|r'| - 1`` at a point, or of a nodal gradient, carries the parasitic component.
+
 Implementation: the generalized force, the two tangents and the added-mass matrix are
 compiled loops over elements and Gauss points (numba, no per-call allocation beyond a few
 3-vectors); they are the only implementation of the force physics, so the tangents are
