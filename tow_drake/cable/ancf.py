@@ -519,6 +519,8 @@ def _tangent_kernel(
     strain_rate = np.empty(ga)
     g_vec = np.empty((ga, 12))
     p_vec = np.empty((ga, 12))
+    right_k = np.empty(12)
+    right_d = np.empty(12)
     h_aa = np.empty((3, 3))
     h_ab = np.empty((3, 3))
     h_bb = np.empty((3, 3))
@@ -573,15 +575,22 @@ def _tangent_kernel(
                             ke[3 * k + i, 3 * l + j] += factor * proj[i, j]
             # Material part couples the points through the assumed-strain operator:
             # weights_a[h] A[h, g] = weights_a[h] axial_operator[g, h].
-            for g in range(ga):
-                coupling = weights_a[h] * axial_operator[g, h]
-                if coupling == 0.0:
-                    continue
-                for m in range(12):
-                    left = coupling * g_vec[h, m]
-                    for n in range(12):
-                        ke[m, n] += left * (ea * g_vec[g, n] + c_axial * p_vec[g, n])
-                        de[m, n] += left * c_axial * g_vec[g, n]
+            # Sum over g first: right_k = sum_g w_h A[h, g] (EA g_g + c p_g), then one outer
+            # product per point h.
+            for n in range(12):
+                acc_k = 0.0
+                acc_d = 0.0
+                for g in range(ga):
+                    coupling = weights_a[h] * axial_operator[g, h]
+                    acc_k += coupling * (ea * g_vec[g, n] + c_axial * p_vec[g, n])
+                    acc_d += coupling * c_axial * g_vec[g, n]
+                right_k[n] = acc_k
+                right_d[n] = acc_d
+            for m in range(12):
+                left = g_vec[h, m]
+                for n in range(12):
+                    ke[m, n] += left * right_k[n]
+                    de[m, n] += left * right_d[n]
         # Bending: Hessian of W = EI / 2 f, f = (A B - C^2) / A^3.
         if ei != 0.0:
             for g in range(gb):
