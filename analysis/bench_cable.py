@@ -250,7 +250,7 @@ def run_ours_steady(num_elements: int, duration: float) -> dict:
 # ---------------------------------------------------------------- Exudyn
 def run_exudyn(case: str, num_elements: int, time_step: float, duration: float) -> dict:
     import exudyn
-    from exudyn.beams import GenerateStraightLineANCFCable
+    from exudyn.beams import GenerateBeamElementsAlongLine
     from exudyn.itemInterface import (
         LoadForceVector,
         MarkerNodePosition,
@@ -263,9 +263,9 @@ def run_exudyn(case: str, num_elements: int, time_step: float, duration: float) 
     system_container = exudyn.SystemContainer()
     mbs = system_container.AddSystem()
     cable = ObjectANCFCable(
-        physicsMassPerLength=params.mass_per_length,
-        physicsBendingStiffness=params.bending_stiffness_value,
-        physicsAxialStiffness=params.axial_stiffness,
+        massPerLength=params.mass_per_length,
+        bendingStiffness=params.bending_stiffness_value,
+        axialStiffness=params.axial_stiffness,
     )
     length = params.length
     # Exudyn works in any frame: use NED directly (gravity +z), the wet weight as gravity.
@@ -275,17 +275,16 @@ def run_exudyn(case: str, num_elements: int, time_step: float, duration: float) 
     else:
         direction = np.array([math.cos(CASE5_RELEASE_ANGLE), 0.0, math.sin(CASE5_RELEASE_ANGLE)])
         start, end = [0.0, 0.0, 0.0], (length * direction).tolist()
-    created = GenerateStraightLineANCFCable(
+    created = GenerateBeamElementsAlongLine(
         mbs,
         start,
         end,
         num_elements,
         cable,
-        massProportionalLoad=[0.0, 0.0, effective_gravity],
-        fixedConstraintsNode0=[1, 1, 1, 0, 0, 0],
-        fixedConstraintsNode1=[0, 0, 0, 0, 0, 0],
+        gravity=[0.0, 0.0, effective_gravity],
+        groundConstraintsStart=[1, 1, 1, 0, 0, 0],
     )
-    nodes = created[0]
+    nodes = created["nodes"]
     if case == "case5":
         rho = water.density
         normal = 0.5 * rho * params.diameter * params.normal_drag_coefficient
@@ -336,8 +335,8 @@ def run_exudyn(case: str, num_elements: int, time_step: float, duration: float) 
     settings.timeIntegration.generalizedAlpha.computeInitialAccelerations = True
     settings.timeIntegration.newton.useModifiedNewton = True
     settings.timeIntegration.verboseMode = 0
-    settings.displayStatistics = False
-    settings.displayComputationTime = False
+    settings.show.statistics = False
+    settings.show.computationTime = False
     settings.solution.file.write = False  # no solution file
     start_time = time.perf_counter()
     success = mbs.SolveDynamic(settings)

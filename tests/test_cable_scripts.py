@@ -90,3 +90,6 @@ def test_benchmark_quick_run_writes_its_table(tmp_path):
     assert discrete20["end_error_m"] < 1e-3
     codes = {row["code"] for row in result["dynamics"]}
     assert codes == {"tow_drake", "exudyn", "moordyn"}
+    if importlib.util.find_spec("exudyn") and importlib.util.find_spec("moordyn"):
+        failures = [row["failure"] for row in result["dynamics"] if "failure" in row]
+        assert not failures

@@ -473,8 +473,7 @@ class AncfCable(LeafSystem):
         self, q: np.ndarray, v: np.ndarray, current: np.ndarray
     ) -> tuple[np.ndarray, np.ndarray]:
         """``K = -df/dq`` and ``C = -df/dv`` with the end bodies' drag, (23, N) banded."""
-        stiffness = self.model.stiffness_banded(q, v, current)
-        damping = self.model.damping_banded(q, v, current)
+        stiffness, damping = self.model.tangents(q, v, current)
         if any(body is not None for body in self._end_bodies):
             damping = np.array(damping, copy=True)
         for end in range(2):
