@@ -244,3 +244,33 @@ def test_sinking_cable_reaches_terminal_velocity_in_time() -> None:
     sink_speed = solution.y[size + 2 :: 6, :]  # z-velocity of every node
     expected = terminal * np.tanh(times / tau)
     assert np.allclose(sink_speed, expected[None, :], rtol=1e-5)
+
+
+@pytest.mark.parametrize(
+    ("end_a", "end_b", "fixed_a", "fixed_b"),
+    [("pinned", "free", 3, 0), ("clamped", "free", 6, 0), ("pinned", "pinned", 3, 3)],
+    ids=["pinned-free", "clamped-free", "pinned-pinned"],
+)
+def test_fixed_coordinate_mask(end_a: str, end_b: str, fixed_a: int, fixed_b: int) -> None:
+    mask = fixed_coordinate_mask(5, end_a, end_b)
+    assert mask.shape == (36,)
+    assert mask[:6].sum() == fixed_a and mask[-6:].sum() == fixed_b
+    assert not mask[6:-6].any()
+    assert mask[:3].all() or fixed_a == 0
+
+
+def test_cable_end_validation() -> None:
+    from tow_drake.cable import CableEnd
+
+    with pytest.raises(ValueError, match="kind"):
+        CableEnd("welded", position=[0.0, 0.0, 0.0])
+    with pytest.raises(ValueError, match="position"):
+        CableEnd("pinned")
+    with pytest.raises(ValueError, match="tangent"):
+        CableEnd("clamped", position=[0.0, 0.0, 0.0], tangent=[0.0, 0.0, 0.0])
+    with pytest.raises(ValueError, match="drag_area"):
+        CableEnd("free", drag_area=-1.0)
+    clamp = CableEnd("clamped", position=[0.0, 0.0, 0.0], tangent=[3.0, 0.0, 4.0])
+    assert np.allclose(clamp.tangent, [0.6, 0.0, 0.8])
+    with pytest.raises(ValueError, match="end_b"):
+        fixed_coordinate_mask(3, "pinned", "glued")
