@@ -222,6 +222,11 @@ class HullModel:
         )
 
     @property
+    def strip_volume(self) -> np.ndarray:
+        """Geometric volume of each strip, pi R^2 ds (m^3)."""
+        return np.pi * self.radius**2 * self.strip_length
+
+    @property
     def displaced_volume(self) -> float:
         """Fully submerged displaced volume (m^3)."""
         return self.buoyancy_scale * self.geometric_volume
@@ -283,6 +288,8 @@ def submerged_fraction(center_depth, radius):
     """
     ratio = center_depth / radius
     if ratio.dtype != object:
+        if ratio.min() >= 1.0:  # deep: every section under water
+            return np.ones_like(ratio)
         alpha = np.arccos(-np.clip(ratio, -1.0, 1.0))
         return (alpha - np.sin(alpha) * np.cos(alpha)) / np.pi
     # AutoDiffXd: sections clear of the surface contribute constants

@@ -256,11 +256,11 @@ def MarineVehicle_(T):
             z_b = eta[2] + rotation[2, :] @ self.hull.center_of_buoyancy
             return -self._weight * z_g + buoyancy * z_b
 
-        def generalized_forces(self, x, command, tow_force, current):
-            """Right-hand side terms of the velocity equation; returns nu' (6,)."""
+        def generalized_forces(self, x, tow_force, current, rotation=None):
+            """nu' (6,) from the state x, the tow force and the current (world)."""
             eta, nu, acts = x[:6], x[6:12], x[12:]
-            phi, theta, psi = eta[3], eta[4], eta[5]
-            rotation = rotation_matrix(phi, theta, psi)
+            if rotation is None:
+                rotation = rotation_matrix(eta[3], eta[4], eta[5])
             current_body = rotation.T @ current
             nu_r = np.concatenate([nu[:3] - current_body, nu[3:]])
             if self.has_propeller:
@@ -272,19 +272,17 @@ def MarineVehicle_(T):
                 self.hull, rotation, eta[2], self._weight, self._center_of_mass, self.water
             )
             tow_body = rotation.T @ tow_force
-            tau_tow = np.concatenate([tow_body, cross(self._tow_point, tow_body)])
-            tau_thrust = np.array([thrust, 0 * thrust, 0 * thrust, 0, 0, 0])
-            current_rate = cross(current_body, nu[3:])  # d/dt (R^T v_c) = nu_c x omega
-            added_mass_current = self.hull.added_mass[:, :3] @ current_rate
+            # d/dt (R^T v_c) = nu_c x omega: the added mass's share of the current's frame
+            added_mass_current = self.hull.added_mass[:, :3] @ cross(current_body, nu[3:])
             rhs = (
                 tau
                 + restoring
-                + tau_tow
-                + tau_thrust
+                + np.concatenate([tow_body, cross(self._tow_point, tow_body)])
                 - coriolis_forces(self.rigid_body_mass_matrix, nu)
                 - coriolis_forces(self.hull.added_mass, nu_r)
                 + added_mass_current
             )
+            rhs[0] += thrust
             return self._inverse_mass_matrix @ rhs
 
         def _inputs(self, context):
@@ -317,7 +315,7 @@ def MarineVehicle_(T):
                 )
             rotation = rotation_matrix(phi, theta, psi)
             eta_dot = np.concatenate([rotation @ nu[:3], euler_rate_matrix(phi, theta) @ nu[3:]])
-            nu_dot = self.generalized_forces(x, command, tow_force, current)
+            nu_dot = self.generalized_forces(x, tow_force, current, rotation)
             target = _clamp(np.asarray(command), self._command_low, self._command_high)
             rate = (target - acts) / self._actuator_time_constants
             rate = _clamp(rate, -self._actuator_rate_limits, self._actuator_rate_limits)
