@@ -6,7 +6,7 @@ import scipy.integrate
 import scipy.linalg
 
 from tow_drake import CableParams, WaterParams
-from tow_drake.cable import AncfCableModel, banded_to_dense, fixed_coordinate_mask
+from tow_drake.cable import AncfCableModel, CableEnd, banded_to_dense, fixed_coordinate_mask
 
 FD_STEP = 1e-6  # central-difference step on coordinates (m or -)
 TANGENT_RTOL = 1e-6  # relative to the largest entry
@@ -260,8 +260,6 @@ def test_fixed_coordinate_mask(end_a: str, end_b: str, fixed_a: int, fixed_b: in
 
 
 def test_cable_end_validation() -> None:
-    from tow_drake.cable import CableEnd
-
     with pytest.raises(ValueError, match="kind"):
         CableEnd("welded", position=[0.0, 0.0, 0.0])
     with pytest.raises(ValueError, match="position"):
