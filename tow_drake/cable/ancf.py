@@ -773,9 +773,11 @@ class AncfCableModel:
 
     Notes
     -----
-    All force evaluations are vectorised over elements and Gauss points and reuse
-    preallocated work arrays; they are not thread-safe on one instance. Returned arrays
-    are fresh unless an ``out`` is passed.
+    The force, the tangents and the added-mass matrix are compiled loops (numba) over
+    elements and Gauss points; measured per call with 20 elements (one core, load
+    average 3-4 on 2 cores): force 15-23 us, both tangents 70-120 us, M(q) 19 us
+    (``analysis/bench_cable_kernel.py``). An instance keeps work arrays and is not
+    thread-safe. Returned arrays are fresh unless an ``out`` is passed.
     """
 
     def __init__(
