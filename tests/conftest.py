@@ -1,5 +1,9 @@
 """Shared fixtures for the tow_drake test suite."""
 
+import importlib.util
+from pathlib import Path
+from types import ModuleType
+
 import matplotlib
 import pytest
 
@@ -30,3 +34,21 @@ def towing_vehicle_params() -> VehicleParams:
 def towfish_params() -> VehicleParams:
     """The thesis towfish (Table 1)."""
     return VehicleParams.towfish()
+
+
+_REPO = Path(__file__).resolve().parents[1]
+
+
+def load_script(relative_path: str) -> ModuleType:
+    """Import a script such as ``"diagrams/towed_system.py"`` as a module (not run)."""
+    path = _REPO / relative_path
+    spec = importlib.util.spec_from_file_location(path.stem + "_script", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+@pytest.fixture
+def script():
+    """``script("diagrams/x.py")`` imports that script; call its ``main(argv)``."""
+    return load_script

@@ -1,8 +1,5 @@
 """The towed system Diagram: statics against force balance, steady towing held dynamically."""
 
-import importlib.util
-from pathlib import Path
-
 import numpy as np
 import pytest
 from pydrake.systems.analysis import ResetIntegratorFromFlags, Simulator
@@ -86,13 +83,12 @@ def test_scenario_yaml_and_validation(tmp_path):
         Scenario.from_yaml(path)
 
 
-def test_script_short_run(tmp_path):
-    script = Path(__file__).resolve().parents[1] / "diagrams" / "towed_system.py"
-    spec = importlib.util.spec_from_file_location("towed_system_script", script)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
+def test_script_short_run(tmp_path, script):
     out = tmp_path / "run"
-    assert module.main(["--duration", "1.0", "--output-dir", str(out)]) == 0
+    assert (
+        script("diagrams/towed_system.py").main(["--duration", "1.0", "--output-dir", str(out)])
+        == 0
+    )
     for name in ("trajectories.png", "interaction_forces.png", "states.png", "tension.png"):
         assert (out / name).stat().st_size > 10_000
     assert len((out / "animation.html").read_text()) > 100_000
