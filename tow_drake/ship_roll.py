@@ -395,6 +395,33 @@ def _check_variant(variant: str) -> str:
     return variant
 
 
+def _declare_second_order_state(system, num_dof: int, position_name: str, velocity_name: str):
+    """Declare [q (num_dof), v (num_dof)] continuous state and three state-only outputs.
+
+    Returns the output ports ``position_name`` (q), ``velocity_name`` (v) and ``state``
+    ([q, v]), none of which depends on an input (no direct feedthrough).
+    """
+    system.DeclareContinuousState(num_dof, num_dof, 0)
+    state_only = {system.xc_ticket()}
+
+    def state_slice(start: int, stop: int):
+        def calc(context, output) -> None:
+            output.SetFromVector(context.get_continuous_state_vector().CopyToVector()[start:stop])
+
+        return calc
+
+    return tuple(
+        system.DeclareVectorOutputPort(
+            name, stop - start, state_slice(start, stop), prerequisites_of_calc=state_only
+        )
+        for name, start, stop in (
+            (position_name, 0, num_dof),
+            (velocity_name, num_dof, 2 * num_dof),
+            ("state", 0, 2 * num_dof),
+        )
+    )
+
+
 @TemplateSystem.define("ShipRoll_")
 def ShipRoll_(T):
     """Template of :class:`ShipRoll` over the scalar type T (float, AutoDiffXd, Expression)."""
@@ -443,17 +470,11 @@ def ShipRoll_(T):
             self.variant = _check_variant(variant)
             self.coefficients = roll_coefficients(self.params, self.water)
             self._roll_moment_input = self.DeclareVectorInputPort("roll_moment", 1)
-            self.DeclareContinuousState(1, 1, 0)
-            state_only = {self.xc_ticket()}
-            self._roll_angle_output = self.DeclareVectorOutputPort(
-                "roll_angle", 1, self._calc_roll_angle, prerequisites_of_calc=state_only
-            )
-            self._roll_rate_output = self.DeclareVectorOutputPort(
-                "roll_rate", 1, self._calc_roll_rate, prerequisites_of_calc=state_only
-            )
-            self._state_output = self.DeclareVectorOutputPort(
-                "state", 2, self._calc_state, prerequisites_of_calc=state_only
-            )
+            (
+                self._roll_angle_output,
+                self._roll_rate_output,
+                self._state_output,
+            ) = _declare_second_order_state(self, 1, "roll_angle", "roll_rate")
 
         def _construct_copy(self, other, converter=None) -> None:
             Impl._construct(self, other.params, other.variant, other.water, converter=converter)
@@ -485,15 +506,6 @@ def ShipRoll_(T):
                 moment - self.damping_moment(roll_rate) - self.restoring_moment(roll_angle)
             ) / self.coefficients.total_inertia
             derivatives.get_mutable_vector().SetFromVector(np.array([roll_rate, acceleration]))
-
-        def _calc_roll_angle(self, context, output) -> None:
-            output.SetAtIndex(0, context.get_continuous_state_vector().GetAtIndex(0))
-
-        def _calc_roll_rate(self, context, output) -> None:
-            output.SetAtIndex(0, context.get_continuous_state_vector().GetAtIndex(1))
-
-        def _calc_state(self, context, output) -> None:
-            output.SetFromVector(context.get_continuous_state_vector().CopyToVector())
 
     return Impl
 
@@ -635,17 +647,11 @@ def ShipHeaveRollPitch_(T):
             self.water = WaterParams() if water is None else water
             self.coefficients = heave_roll_pitch_coefficients(self.params, self.water)
             self._wave_loads_input = self.DeclareVectorInputPort("wave_loads", 3)
-            self.DeclareContinuousState(3, 3, 0)
-            state_only = {self.xc_ticket()}
-            self._motion_output = self.DeclareVectorOutputPort(
-                "motion", 3, self._calc_motion, prerequisites_of_calc=state_only
-            )
-            self._velocity_output = self.DeclareVectorOutputPort(
-                "velocity", 3, self._calc_velocity, prerequisites_of_calc=state_only
-            )
-            self._state_output = self.DeclareVectorOutputPort(
-                "state", 6, self._calc_state, prerequisites_of_calc=state_only
-            )
+            (
+                self._motion_output,
+                self._velocity_output,
+                self._state_output,
+            ) = _declare_second_order_state(self, 3, "motion", "velocity")
 
         def _construct_copy(self, other, converter=None) -> None:
             Impl._construct(self, other.params, other.water, converter=converter)
@@ -657,15 +663,6 @@ def ShipHeaveRollPitch_(T):
             c = self.coefficients
             acceleration = (loads - c.damping * velocity - c.stiffness * position) / c.mass
             derivatives.get_mutable_vector().SetFromVector(np.concatenate([velocity, acceleration]))
-
-        def _calc_motion(self, context, output) -> None:
-            output.SetFromVector(context.get_continuous_state_vector().CopyToVector()[:3])
-
-        def _calc_velocity(self, context, output) -> None:
-            output.SetFromVector(context.get_continuous_state_vector().CopyToVector()[3:])
-
-        def _calc_state(self, context, output) -> None:
-            output.SetFromVector(context.get_continuous_state_vector().CopyToVector())
 
     return Impl
 
