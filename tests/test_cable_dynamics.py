@@ -149,8 +149,12 @@ def test_case6_terminal_sinking_velocity(time_step):
     np.testing.assert_allclose(velocities[:, :2], 0.0, atol=1e-4)  # (m/s) RK3 noise
 
 
-@pytest.mark.parametrize("time_step", [0.005, 0.02], ids=["5ms", "20ms"])
-def test_modes_agree_on_a_towing_transient(time_step):
+@pytest.mark.parametrize(
+    "time_step, with_body",
+    [(0.005, False), (0.02, False), (0.02, True)],
+    ids=["5ms", "20ms", "20ms-end-body"],
+)
+def test_modes_agree_on_a_towing_transient(time_step, with_body):
     """Case 5 cable released straight at 45 deg: node positions after 2 s, both modes.
 
     Agreement within 2 mm (the end moves by some 10 m); the top force differs by the
@@ -159,7 +163,7 @@ def test_modes_agree_on_a_towing_transient(time_step):
     """
     positions = []
     for step in (0.0, time_step):
-        cable, context = _case5_cable(step, with_body=False, num_elements=10)
+        cable, context = _case5_cable(step, with_body=with_body, num_elements=10)
         angle = np.radians(45.0)
         cable.set_straight(context, [0, 0, 0], 200.0 * np.array([np.cos(angle), 0, np.sin(angle)]))
         simulator = Simulator(cable, context)
