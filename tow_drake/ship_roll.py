@@ -66,9 +66,10 @@ Choices and sources
 
 import math
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
-from pydrake.systems.framework import LeafSystem_
+from pydrake.systems.framework import InputPort, LeafSystem_, OutputPort
 from pydrake.systems.scalar_conversion import TemplateSystem
 
 from tow_drake._validation import (
@@ -376,17 +377,26 @@ def linear_state_space(
     D : ndarray, shape (1, 1)
     """
     coefficients = roll_coefficients(params, water)
-    inertia = coefficients.total_inertia
-    a = np.array(
+    return _diagonal_second_order_state_space(
+        [coefficients.total_inertia], [coefficients.linear_damping], [coefficients.restoring]
+    )
+
+
+def _diagonal_second_order_state_space(
+    mass, damping, stiffness
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """(A, B, C, D) of diag(mass) q'' + diag(damping) q' + diag(stiffness) q = u, y = q."""
+    mass, damping, stiffness = (np.asarray(v, dtype=float) for v in (mass, damping, stiffness))
+    n = mass.size
+    a = np.block(
         [
-            [0.0, 1.0],
-            [-coefficients.restoring / inertia, -coefficients.linear_damping / inertia],
+            [np.zeros((n, n)), np.eye(n)],
+            [np.diag(-stiffness / mass), np.diag(-damping / mass)],
         ]
     )
-    b = np.array([[0.0], [1.0 / inertia]])
-    c = np.array([[1.0, 0.0]])
-    d = np.zeros((1, 1))
-    return a, b, c, d
+    b = np.vstack([np.zeros((n, n)), np.diag(1.0 / mass)])
+    c = np.hstack([np.eye(n), np.zeros((n, n))])
+    return a, b, c, np.zeros((n, n))
 
 
 def _check_variant(variant: str) -> str:
@@ -395,12 +405,25 @@ def _check_variant(variant: str) -> str:
     return variant
 
 
-def _declare_second_order_state(system, num_dof: int, position_name: str, velocity_name: str):
-    """Declare [q (num_dof), v (num_dof)] continuous state and three state-only outputs.
+class _SecondOrderPorts(NamedTuple):
+    """Port handles of a second-order system: generalised-force input and state outputs."""
 
-    Returns the output ports ``position_name`` (q), ``velocity_name`` (v) and ``state``
-    ([q, v]), none of which depends on an input (no direct feedthrough).
+    load: InputPort
+    position: OutputPort
+    velocity: OutputPort
+    state: OutputPort
+
+
+def _declare_second_order_ports(
+    system, num_dof: int, input_name: str, position_name: str, velocity_name: str
+) -> _SecondOrderPorts:
+    """Declare the generalised-force input, [q, v] continuous state and state-only outputs.
+
+    Returns the ports: input ``input_name`` (num_dof), outputs ``position_name`` (q),
+    ``velocity_name`` (v) and ``state`` ([q, v]); no output depends on the input (no direct
+    feedthrough).
     """
+    input_port = system.DeclareVectorInputPort(input_name, num_dof)
     system.DeclareContinuousState(num_dof, num_dof, 0)
     state_only = {system.xc_ticket()}
 
@@ -410,7 +433,7 @@ def _declare_second_order_state(system, num_dof: int, position_name: str, veloci
 
         return calc
 
-    return tuple(
+    outputs = [
         system.DeclareVectorOutputPort(
             name, stop - start, state_slice(start, stop), prerequisites_of_calc=state_only
         )
@@ -419,7 +442,8 @@ def _declare_second_order_state(system, num_dof: int, position_name: str, veloci
             (velocity_name, num_dof, 2 * num_dof),
             ("state", 0, 2 * num_dof),
         )
-    )
+    ]
+    return _SecondOrderPorts(input_port, *outputs)
 
 
 @TemplateSystem.define("ShipRoll_")
@@ -469,12 +493,9 @@ def ShipRoll_(T):
             self.water = WaterParams() if water is None else water
             self.variant = _check_variant(variant)
             self.coefficients = roll_coefficients(self.params, self.water)
-            self._roll_moment_input = self.DeclareVectorInputPort("roll_moment", 1)
-            (
-                self._roll_angle_output,
-                self._roll_rate_output,
-                self._state_output,
-            ) = _declare_second_order_state(self, 1, "roll_angle", "roll_rate")
+            self._ports = _declare_second_order_ports(
+                self, 1, "roll_moment", "roll_angle", "roll_rate"
+            )
 
         def _construct_copy(self, other, converter=None) -> None:
             Impl._construct(self, other.params, other.variant, other.water, converter=converter)
@@ -501,7 +522,7 @@ def ShipRoll_(T):
         def DoCalcTimeDerivatives(self, context, derivatives) -> None:
             state = context.get_continuous_state_vector().CopyToVector()
             roll_angle, roll_rate = state[0], state[1]
-            moment = self._roll_moment_input.Eval(context)[0]
+            moment = self._ports.load.Eval(context)[0]
             acceleration = (
                 moment - self.damping_moment(roll_rate) - self.restoring_moment(roll_angle)
             ) / self.coefficients.total_inertia
@@ -595,19 +616,9 @@ def heave_roll_pitch_state_space(
     D : ndarray, shape (3, 3)
     """
     coefficients = heave_roll_pitch_coefficients(params, water)
-    inverse_mass = np.diag(1.0 / coefficients.mass)
-    a = np.block(
-        [
-            [np.zeros((3, 3)), np.eye(3)],
-            [
-                -inverse_mass @ np.diag(coefficients.stiffness),
-                -inverse_mass @ np.diag(coefficients.damping),
-            ],
-        ]
+    return _diagonal_second_order_state_space(
+        coefficients.mass, coefficients.damping, coefficients.stiffness
     )
-    b = np.vstack([np.zeros((3, 3)), inverse_mass])
-    c = np.hstack([np.eye(3), np.zeros((3, 3))])
-    return a, b, c, np.zeros((3, 3))
 
 
 @TemplateSystem.define("ShipHeaveRollPitch_")
@@ -646,12 +657,7 @@ def ShipHeaveRollPitch_(T):
             self.params = ShipParams() if params is None else params
             self.water = WaterParams() if water is None else water
             self.coefficients = heave_roll_pitch_coefficients(self.params, self.water)
-            self._wave_loads_input = self.DeclareVectorInputPort("wave_loads", 3)
-            (
-                self._motion_output,
-                self._velocity_output,
-                self._state_output,
-            ) = _declare_second_order_state(self, 3, "motion", "velocity")
+            self._ports = _declare_second_order_ports(self, 3, "wave_loads", "motion", "velocity")
 
         def _construct_copy(self, other, converter=None) -> None:
             Impl._construct(self, other.params, other.water, converter=converter)
@@ -659,7 +665,7 @@ def ShipHeaveRollPitch_(T):
         def DoCalcTimeDerivatives(self, context, derivatives) -> None:
             state = context.get_continuous_state_vector().CopyToVector()
             position, velocity = state[:3], state[3:]
-            loads = self._wave_loads_input.Eval(context)
+            loads = self._ports.load.Eval(context)
             c = self.coefficients
             acceleration = (loads - c.damping * velocity - c.stiffness * position) / c.mass
             derivatives.get_mutable_vector().SetFromVector(np.concatenate([velocity, acceleration]))
