@@ -1,25 +1,16 @@
 """Runs diagrams/ship_roll_waves.py short and checks its results against the analytic model."""
 
-import importlib.util
 import json
 import math
-from pathlib import Path
 
 import pytest
 
-SCRIPT = Path(__file__).resolve().parents[1] / "diagrams" / "ship_roll_waves.py"
+SCRIPT = "diagrams/ship_roll_waves.py"
 
 
-def load_script():
-    spec = importlib.util.spec_from_file_location("ship_roll_waves", SCRIPT)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
-def test_short_run_writes_plots_summary_and_animation(tmp_path):
+def test_short_run_writes_plots_summary_and_animation(tmp_path, script):
     output = tmp_path / "ship_roll_waves"
-    summary = load_script().main(["--duration", "15", "--output-dir", str(output)])
+    summary = script(SCRIPT).main(["--duration", "15", "--output-dir", str(output)])
     for name in ("regular_wave.png", "jonswap.png", "summary.json", "animation.html"):
         assert (output / name).stat().st_size > 0, name
     html = (output / "animation.html").read_text(encoding="utf-8")
@@ -37,7 +28,7 @@ def test_short_run_writes_plots_summary_and_animation(tmp_path):
     assert [p.name for p in tmp_path.iterdir()] == ["ship_roll_waves"]
 
 
-def test_rejects_non_positive_duration(tmp_path):
+def test_rejects_non_positive_duration(tmp_path, script):
     with pytest.raises(SystemExit):
-        load_script().main(["--duration", "0", "--output-dir", str(tmp_path / "x")])
+        script(SCRIPT).main(["--duration", "0", "--output-dir", str(tmp_path / "x")])
     assert not (tmp_path / "x").exists()
