@@ -117,9 +117,12 @@ def test_damped_decay_logarithmic_decrement_gives_damping_ratio(coefficients):
 def test_steady_response_amplitude_matches_frequency_response(coefficients, frequency_ratio):
     omega = frequency_ratio * coefficients.natural_frequency
     moment_amplitude = 4.0e8  # N m, about the thesis wave's moment
-    a, b, c, d = linear_state_space()
-    response = c @ np.linalg.solve(1j * omega * np.eye(2) - a, b) + d
-    expected = moment_amplitude * abs(response[0, 0])
+    # closed form |phi / F| = 1 / |C - (I + J) omega^2 + i N1 omega|
+    expected = moment_amplitude / abs(
+        coefficients.restoring
+        - coefficients.total_inertia * omega**2
+        + 1j * coefficients.linear_damping * omega
+    )
     # transient decays as exp(-zeta omega_n t): 9 time constants leave 1e-4 of it
     settle = 9.0 / (coefficients.damping_ratio * coefficients.natural_frequency)
     times, angles = simulate_roll(

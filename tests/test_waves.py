@@ -207,8 +207,10 @@ def test_regular_wave_drives_roll_to_analytic_amplitude():
     moment_amplitude = np.max(
         np.abs(source_system.wave_loads.roll_moment(np.linspace(0, 14, 2001)))
     )
-    a, b, cc, _d = linear_state_space()
-    expected = moment_amplitude * abs((cc @ np.linalg.solve(1j * omega * np.eye(2) - a, b))[0, 0])
+    # closed form |phi / F| = 1 / |C - (I + J) omega^2 + i N1 omega|
+    expected = moment_amplitude / abs(
+        c.restoring - c.total_inertia * omega**2 + 1j * c.linear_damping * omega
+    )
     assert measured == pytest.approx(expected, rel=2e-3)
     assert math.degrees(expected) == pytest.approx(7.6, abs=0.2)  # thesis wave: about 7.6 deg
 
