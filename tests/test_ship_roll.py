@@ -195,6 +195,30 @@ def test_linearize_nonlinear_at_heeled_equilibrium():
     assert linearized.A()[1, 1] == pytest.approx(-c.linear_damping / c.total_inertia, rel=1e-12)
 
 
+def test_symbolic_conversion_gives_the_roll_equation():
+    # ToSymbolic: phi'' = (F - N1 p - N2 |p| p - C phi (1 - (phi/phi_v)^2)) / (I + J)
+    from pydrake.symbolic import Variable
+
+    roll = ShipRoll(ShipParams(), "nonlinear")
+    c = roll.coefficients
+    symbolic = roll.ToSymbolic()
+    context = symbolic.CreateDefaultContext()
+    phi, rate, moment = Variable("phi"), Variable("p"), Variable("F")
+    context.SetContinuousState([phi, rate])
+    symbolic.GetInputPort("roll_moment").FixValue(context, [moment])
+    acceleration = symbolic.EvalTimeDerivatives(context).CopyToVector()[1]
+    for values in [(0.3, -0.05, 2.0e8), (-0.6, 0.1, -5.0e8)]:
+        env = dict(zip((phi, rate, moment), values, strict=True))
+        x, p, f = values
+        expected = (
+            f
+            - c.linear_damping * p
+            - c.quadratic_damping * abs(p) * p
+            - c.restoring * x * (1 - (x / c.vanishing_angle) ** 2)
+        ) / c.total_inertia
+        assert acceleration.Evaluate(env) == pytest.approx(expected, rel=1e-13)
+
+
 def test_no_direct_feedthrough():
     roll = ShipRoll()
     assert not roll.HasAnyDirectFeedthrough()
