@@ -314,7 +314,7 @@ def spectral_moment(
     return total
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class WaveField:
     """A long-crested wave field: components (a_i, omega_i, k_i, eps_i) and direction mu.
 
