@@ -535,7 +535,7 @@ ShipRoll = ShipRoll_[None]
 """Roll of the thesis LNG carrier as a Drake system (float); see :func:`ShipRoll_`."""
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class HeaveRollPitchCoefficients:
     """Diagonal mass, damping and stiffness of the decoupled heave-roll-pitch model.
 
