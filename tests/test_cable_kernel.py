@@ -1,5 +1,7 @@
 """Tests of the ANCF cable kernel: tangents, mass matrix, bad input."""
 
+from collections.abc import Callable
+
 import numpy as np
 import pytest
 import scipy.integrate
@@ -21,6 +23,16 @@ def _perturbed_state(model: AncfCableModel, seed: int = 0) -> tuple[np.ndarray, 
     return q, v
 
 
+def _central_difference(function: Callable[[np.ndarray], np.ndarray], x: np.ndarray) -> np.ndarray:
+    """Jacobian of ``function`` at ``x`` by central differences of step FD_STEP."""
+    columns = []
+    for i in range(x.size):
+        step = np.zeros(x.size)
+        step[i] = FD_STEP
+        columns.append((function(x + step) - function(x - step)) / (2 * FD_STEP))
+    return np.stack(columns, axis=1)
+
+
 @pytest.fixture
 def damped_model() -> AncfCableModel:
     params = CableParams(length=20.0, axial_damping_ratio=0.1, bending_damping_ratio=0.05)
@@ -31,12 +43,7 @@ def test_stiffness_matches_finite_differences(damped_model: AncfCableModel) -> N
     model = damped_model
     q, v = _perturbed_state(model)
     stiffness = banded_to_dense(model.stiffness_banded(q, v), 11, 11)
-    numeric = np.zeros_like(stiffness)
-    for i in range(q.size):
-        dq = np.zeros(q.size)
-        dq[i] = FD_STEP
-        numeric[:, i] = -(model.generalized_force(q + dq, v) - model.generalized_force(q - dq, v))
-    numeric /= 2 * FD_STEP
+    numeric = -_central_difference(lambda x: model.generalized_force(x, v), q)
     assert np.max(np.abs(stiffness - numeric)) <= TANGENT_RTOL * np.max(np.abs(stiffness))
 
 
@@ -44,12 +51,7 @@ def test_damping_matches_finite_differences(damped_model: AncfCableModel) -> Non
     model = damped_model
     q, v = _perturbed_state(model)
     damping = banded_to_dense(model.damping_banded(q, v), 11, 11)
-    numeric = np.zeros_like(damping)
-    for i in range(q.size):
-        dv = np.zeros(q.size)
-        dv[i] = FD_STEP
-        numeric[:, i] = -(model.generalized_force(q, v + dv) - model.generalized_force(q, v - dv))
-    numeric /= 2 * FD_STEP
+    numeric = -_central_difference(lambda x: model.generalized_force(q, x), v)
     assert np.max(np.abs(damping - numeric)) <= 1e-5 * np.max(np.abs(damping))
 
 

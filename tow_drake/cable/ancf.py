@@ -347,95 +347,161 @@ def symmetric_to_general_banded(lower_form: np.ndarray) -> np.ndarray:
     return general
 
 
-@numba.njit(cache=True, fastmath={"contract", "reassoc", "arcp", "afn", "nsz"})
+_FASTMATH = {"contract", "reassoc", "arcp", "afn", "nsz"}  # keeps NaN/inf semantics
+
+
+@numba.njit(cache=True, fastmath=_FASTMATH)
+def _at_point(x: np.ndarray, base: int, shape: np.ndarray, g: int, out: np.ndarray) -> None:
+    """``out = sum_k shape[g, k] x[base + 3 k : base + 3 k + 3]``: an interpolated 3-vector."""
+    for c in range(3):
+        acc = 0.0
+        for k in range(4):
+            acc += shape[g, k] * x[base + 3 * k + c]
+        out[c] = acc
+
+
+@numba.njit(cache=True, fastmath=_FASTMATH)
+def _dot(a: np.ndarray, b: np.ndarray) -> float:
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+@numba.njit(cache=True, fastmath=_FASTMATH)
+def _axial_points(
+    q: np.ndarray,
+    v: np.ndarray,
+    base: int,
+    ds_a: np.ndarray,
+    axial_operator: np.ndarray,
+    work: np.ndarray,
+    t: np.ndarray,
+    norms: np.ndarray,
+    rate_normal: np.ndarray,
+    assumed: np.ndarray,
+    assumed_rate: np.ndarray,
+) -> None:
+    """Axial kinematics of one element at its axial points.
+
+    Fills the unit tangents ``t`` (g, 3), ``|r'|``, ``P r'_dot / |r'|`` (g, 3) and the
+    assumed strain and strain rate ``A eps``, ``A eps_dot`` (g,). ``work`` is
+    (4, max(3, g)).
+    """
+    ga = norms.size
+    for g in range(ga):
+        _at_point(q, base, ds_a, g, work[0])
+        _at_point(v, base, ds_a, g, work[1])
+        norm = np.sqrt(_dot(work[0], work[0]))
+        for c in range(3):
+            t[g, c] = work[0, c] / norm
+        rate = _dot(t[g], work[1])
+        for c in range(3):
+            rate_normal[g, c] = (work[1, c] - rate * t[g, c]) / norm
+        norms[g] = norm
+        work[2, g] = norm - 1.0  # raw strain and rate
+        work[3, g] = rate
+    for h in range(ga):
+        acc = 0.0
+        acc_rate = 0.0
+        for g in range(ga):
+            acc += work[2, g] * axial_operator[g, h]
+            acc_rate += work[3, g] * axial_operator[g, h]
+        assumed[h] = acc
+        assumed_rate[h] = acc_rate
+
+
+@numba.njit(cache=True, fastmath=_FASTMATH)
+def _bending_point(
+    q: np.ndarray,
+    base: int,
+    ds_b: np.ndarray,
+    dds_b: np.ndarray,
+    g: int,
+    a: np.ndarray,
+    b: np.ndarray,
+) -> tuple[float, float, float]:
+    """r' (``a``) and r'' (``b``) at bending point g; returns A = a.a, B = b.b, C = a.b."""
+    _at_point(q, base, ds_b, g, a)
+    _at_point(q, base, dds_b, g, b)
+    return _dot(a, a), _dot(b, b), _dot(a, b)
+
+
+@numba.njit(cache=True, fastmath=_FASTMATH)
+def _drag_point(
+    q: np.ndarray,
+    v: np.ndarray,
+    current: np.ndarray,
+    base: int,
+    s_l: np.ndarray,
+    ds_l: np.ndarray,
+    g: int,
+    tangent: np.ndarray,
+    relative: np.ndarray,
+    normal: np.ndarray,
+) -> tuple[float, float, float]:
+    """Kinematics of the drag at load point g.
+
+    Fills the unit tangent, the velocity relative to the current and its normal part;
+    returns ``|r'|``, the tangential relative speed ``s = v_r . t`` and ``|v_n|``.
+    """
+    _at_point(q, base, ds_l, g, tangent)
+    _at_point(v, base, s_l, g, relative)
+    norm = np.sqrt(_dot(tangent, tangent))
+    for c in range(3):
+        tangent[c] /= norm
+        relative[c] -= current[c]
+    along = _dot(relative, tangent)
+    for c in range(3):
+        normal[c] = relative[c] - along * tangent[c]
+    return norm, along, np.sqrt(_dot(normal, normal))
+
+
+@numba.njit(cache=True, fastmath=_FASTMATH)
 def _force_kernel(
     q: np.ndarray,
     v: np.ndarray,
     current: np.ndarray,
     out: np.ndarray,
     base_force: np.ndarray,
-    ds_a: np.ndarray,
-    axial_operator: np.ndarray,
-    weights_a: np.ndarray,
-    ds_b: np.ndarray,
-    dds_b: np.ndarray,
-    weights_b: np.ndarray,
-    s_l: np.ndarray,
-    ds_l: np.ndarray,
-    weights_l: np.ndarray,
+    tables: tuple,
     coefficients: np.ndarray,
     with_velocity: bool,
     with_drag: bool,
 ) -> None:  # pragma: no cover - compiled
     """Generalized force of all elements (the one implementation of the force physics).
 
-    ``coefficients`` = [EA, c_a, EI, 0.5 rho d Cn, 0.5 rho pi d Ct]. ``axial_operator``
-    is A^T (the assumed-strain operator, transposed). ``out`` = ``base_force`` + the sum
-    of -int S'^T N t - int (S'^T dW/dr' + S''^T dW/dr'') + int S^T |r'| f_d.
+    ``tables`` = (S' at the axial points, A^T the assumed-strain operator transposed,
+    axial weights, S' and S'' at the bending points, bending weights, S and S' at the
+    load points, load weights), see ``AncfCableModel._kernel_tables``;
+    ``coefficients`` = [EA, c_a, EI, 0.5 rho d Cn, 0.5 rho pi d Ct]. ``out`` =
+    ``base_force`` + the sum of -int S'^T N t - int (S'^T dW/dr' + S''^T dW/dr'')
+    + int S^T |r'| f_d.
     """
-    ea, c_axial, ei, c_normal, c_tangential = (
-        coefficients[0],
-        coefficients[1],
-        coefficients[2],
-        coefficients[3],
-        coefficients[4],
-    )
-    num_elements = q.size // 6 - 1
+    ds_a, axial_operator, weights_a, ds_b, dds_b, weights_b, s_l, ds_l, weights_l = tables
+    ea, c_axial, ei, c_normal, c_tangential = coefficients
     ga, gb, gl = weights_a.size, weights_b.size, weights_l.size
     out[:] = base_force
-    a = np.empty(3)
-    a_dot = np.empty(3)
-    b = np.empty(3)
+    work = np.empty((4, max(3, ga)))
+    a, b, w = np.empty(3), np.empty(3), np.empty(3)
     t = np.empty((ga, 3))
-    strain = np.empty(ga)
-    strain_rate = np.empty(ga)
-    for e in range(num_elements):
+    rate_normal = np.empty((ga, 3))
+    norms, assumed, assumed_rate = np.empty(ga), np.empty(ga), np.empty(ga)
+    for e in range(q.size // 6 - 1):
         base = 6 * e
-        # Axial: N_h = EA (A eps)_h + c_a (A eps_dot)_h, density -w_h N_h t_h on r'.
-        for g in range(ga):
-            for c in range(3):
-                acc = 0.0
-                acc_dot = 0.0
-                for k in range(4):
-                    acc += ds_a[g, k] * q[base + 3 * k + c]
-                    acc_dot += ds_a[g, k] * v[base + 3 * k + c]
-                a[c] = acc
-                a_dot[c] = acc_dot
-            norm = np.sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2])
-            rate = 0.0
-            for c in range(3):
-                t[g, c] = a[c] / norm
-                rate += t[g, c] * a_dot[c]
-            strain[g] = norm - 1.0
-            strain_rate[g] = rate
+        # Axial: density -w_h N_h t_h on r', N = EA A eps + c_a A eps_dot.
+        _axial_points(
+            q, v, base, ds_a, axial_operator, work, t, norms, rate_normal, assumed, assumed_rate
+        )
         for h in range(ga):
-            assumed = 0.0
-            assumed_rate = 0.0
-            for g in range(ga):
-                assumed += strain[g] * axial_operator[g, h]
-                assumed_rate += strain_rate[g] * axial_operator[g, h]
-            axial_force = ea * assumed
+            axial_force = ea * assumed[h]
             if with_velocity:
-                axial_force += c_axial * assumed_rate
-            scale = weights_a[h] * axial_force
+                axial_force += c_axial * assumed_rate[h]
             for k in range(4):
-                factor = scale * ds_a[h, k]
+                factor = weights_a[h] * axial_force * ds_a[h, k]
                 for c in range(3):
                     out[base + 3 * k + c] -= factor * t[h, c]
-        # Bending: W = EI / 2 (A B - C^2) / A^3, A = a.a, B = b.b, C = a.b.
+        # Bending: W = EI / 2 (A B - C^2) / A^3.
         if ei != 0.0:
             for g in range(gb):
-                for c in range(3):
-                    acc_a = 0.0
-                    acc_b = 0.0
-                    for k in range(4):
-                        acc_a += ds_b[g, k] * q[base + 3 * k + c]
-                        acc_b += dds_b[g, k] * q[base + 3 * k + c]
-                    a[c] = acc_a
-                    b[c] = acc_b
-                big_a = a[0] * a[0] + a[1] * a[1] + a[2] * a[2]
-                big_b = b[0] * b[0] + b[1] * b[1] + b[2] * b[2]
-                big_c = a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+                big_a, big_b, big_c = _bending_point(q, base, ds_b, dds_b, g, a, b)
                 inv_a = 1.0 / big_a
                 inv_a3 = inv_a * inv_a * inv_a
                 weight = weights_b[g] * ei
@@ -451,132 +517,83 @@ def _force_kernel(
         # Drag on the velocity relative to the current, per unit deformed length.
         if with_drag:
             for g in range(gl):
-                for c in range(3):
-                    acc = 0.0
-                    acc_v = 0.0
-                    for k in range(4):
-                        acc += ds_l[g, k] * q[base + 3 * k + c]
-                        acc_v += s_l[g, k] * v[base + 3 * k + c]
-                    a[c] = acc
-                    a_dot[c] = acc_v - current[c]  # relative velocity
-                norm = np.sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2])
-                along = (a[0] * a_dot[0] + a[1] * a_dot[1] + a[2] * a_dot[2]) / norm
-                normal_sq = 0.0
-                for c in range(3):
-                    b[c] = a_dot[c] - along * a[c] / norm  # normal relative velocity
-                    normal_sq += b[c] * b[c]
-                normal_factor = -c_normal * norm * np.sqrt(normal_sq) * weights_l[g]
-                tangential_factor = -c_tangential * norm * abs(along) * along * weights_l[g] / norm
+                norm, along, speed_normal = _drag_point(q, v, current, base, s_l, ds_l, g, a, w, b)
+                normal_factor = -c_normal * norm * speed_normal * weights_l[g]
+                tangential_factor = -c_tangential * norm * abs(along) * along * weights_l[g]
                 for c in range(3):
                     density = normal_factor * b[c] + tangential_factor * a[c]
                     for k in range(4):
                         out[base + 3 * k + c] += s_l[g, k] * density
 
 
-@numba.njit(cache=True, fastmath={"contract", "reassoc", "arcp", "afn", "nsz"})
+@numba.njit(cache=True, fastmath=_FASTMATH)
+def _add_to_band(band: np.ndarray, base: int, element: np.ndarray, lower_only: bool) -> None:
+    """Add a 12x12 element matrix at coordinates base..base + 11 to a banded matrix.
+
+    General form (23, N): ``band[11 + i - j, j]``; lower symmetric form (12, N):
+    ``band[i - j, j]`` for i >= j.
+    """
+    for m in range(12):
+        for n in range(m + 1 if lower_only else 12):
+            row = m - n if lower_only else 11 + m - n
+            band[row, base + n] += element[m, n]
+
+
+@numba.njit(cache=True, fastmath=_FASTMATH)
 def _tangent_kernel(
     q: np.ndarray,
     v: np.ndarray,
     current: np.ndarray,
     stiffness: np.ndarray,
     damping: np.ndarray,
-    ds_a: np.ndarray,
-    axial_operator: np.ndarray,
-    weights_a: np.ndarray,
-    ds_b: np.ndarray,
-    dds_b: np.ndarray,
-    weights_b: np.ndarray,
-    s_l: np.ndarray,
-    ds_l: np.ndarray,
-    weights_l: np.ndarray,
+    tables: tuple,
     coefficients: np.ndarray,
     with_drag: bool,
 ) -> None:  # pragma: no cover - compiled
     """K = -df/dq and D = -df/dv of :func:`_force_kernel`, general banded (23, N) each.
 
-    The bending-rate damping (a constant matrix) is not included.
+    Arguments as :func:`_force_kernel`. The bending-rate damping (a constant matrix)
+    is not included.
     """
-    ea, c_axial, ei, c_normal, c_tangential = (
-        coefficients[0],
-        coefficients[1],
-        coefficients[2],
-        coefficients[3],
-        coefficients[4],
-    )
-    num_elements = q.size // 6 - 1
+    ds_a, axial_operator, weights_a, ds_b, dds_b, weights_b, s_l, ds_l, weights_l = tables
+    ea, c_axial, ei, c_normal, c_tangential = coefficients
     ga, gb, gl = weights_a.size, weights_b.size, weights_l.size
     stiffness[:, :] = 0.0
     damping[:, :] = 0.0
-    ke = np.empty((12, 12))
-    de = np.empty((12, 12))
-    a = np.empty(3)
-    b = np.empty(3)
-    w = np.empty(3)
+    ke, de = np.empty((12, 12)), np.empty((12, 12))
+    work = np.empty((4, max(3, ga)))
+    a, b, w = np.empty(3), np.empty(3), np.empty(3)
     t = np.empty((ga, 3))
-    p_rate = np.empty((ga, 3))
-    norms = np.empty(ga)
-    strain = np.empty(ga)
-    strain_rate = np.empty(ga)
-    g_vec = np.empty((ga, 12))
-    p_vec = np.empty((ga, 12))
-    right_k = np.empty(12)
-    right_d = np.empty(12)
-    h_aa = np.empty((3, 3))
-    h_ab = np.empty((3, 3))
-    h_bb = np.empty((3, 3))
-    dg_dv = np.empty((3, 3))
-    dg_dt = np.empty((3, 3))
-    d_da = np.empty((3, 3))
-    proj = np.empty((3, 3))
-    for e in range(num_elements):
+    rate_normal = np.empty((ga, 3))
+    norms, assumed, assumed_rate = np.empty(ga), np.empty(ga), np.empty(ga)
+    g_vec, p_vec = np.empty((ga, 12)), np.empty((ga, 12))
+    right_k, right_d = np.empty(12), np.empty(12)
+    h_aa, h_ab, h_bb = np.empty((3, 3)), np.empty((3, 3)), np.empty((3, 3))
+    dg_dv, dg_dt = np.empty((3, 3)), np.empty((3, 3))
+    d_da, proj = np.empty((3, 3)), np.empty((3, 3))
+    for e in range(q.size // 6 - 1):
         base = 6 * e
         ke[:, :] = 0.0
         de[:, :] = 0.0
-        # Axial.
+        # Axial: geometric part w_h (N_h / |a_h|) P_h at each point; material part
+        # sum_hg w_h A[h, g] g_h (EA g_g + c p_g)^T with g = S'^T t, p = S'^T P a_dot / |a|.
+        _axial_points(
+            q, v, base, ds_a, axial_operator, work, t, norms, rate_normal, assumed, assumed_rate
+        )
         for g in range(ga):
-            for c in range(3):
-                acc = 0.0
-                acc_dot = 0.0
-                for k in range(4):
-                    acc += ds_a[g, k] * q[base + 3 * k + c]
-                    acc_dot += ds_a[g, k] * v[base + 3 * k + c]
-                a[c] = acc
-                w[c] = acc_dot
-            norm = np.sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2])
-            rate = 0.0
-            for c in range(3):
-                t[g, c] = a[c] / norm
-                rate += t[g, c] * w[c]
-            for c in range(3):
-                p_rate[g, c] = (w[c] - rate * t[g, c]) / norm
-            norms[g] = norm
-            strain[g] = norm - 1.0
-            strain_rate[g] = rate
             for k in range(4):
                 for c in range(3):
                     g_vec[g, 3 * k + c] = ds_a[g, k] * t[g, c]
-                    p_vec[g, 3 * k + c] = ds_a[g, k] * p_rate[g, c]
+                    p_vec[g, 3 * k + c] = ds_a[g, k] * rate_normal[g, c]
         for h in range(ga):
-            assumed = 0.0
-            assumed_rate = 0.0
-            for g in range(ga):
-                assumed += strain[g] * axial_operator[g, h]
-                assumed_rate += strain_rate[g] * axial_operator[g, h]
-            axial_force = ea * assumed + c_axial * assumed_rate
-            geometric = weights_a[h] * axial_force / norms[h]
-            for i in range(3):
-                for j in range(3):
-                    proj[i, j] = (1.0 if i == j else 0.0) - t[h, i] * t[h, j]
+            geometric = weights_a[h] * (ea * assumed[h] + c_axial * assumed_rate[h]) / norms[h]
             for k in range(4):
                 for l in range(4):
                     factor = geometric * ds_a[h, k] * ds_a[h, l]
                     for i in range(3):
                         for j in range(3):
-                            ke[3 * k + i, 3 * l + j] += factor * proj[i, j]
-            # Material part couples the points through the assumed-strain operator:
-            # weights_a[h] A[h, g] = weights_a[h] axial_operator[g, h].
-            # Sum over g first: right_k = sum_g w_h A[h, g] (EA g_g + c p_g), then one outer
-            # product per point h.
+                            delta = 1.0 if i == j else 0.0
+                            ke[3 * k + i, 3 * l + j] += factor * (delta - t[h, i] * t[h, j])
             for n in range(12):
                 acc_k = 0.0
                 acc_d = 0.0
@@ -587,24 +604,13 @@ def _tangent_kernel(
                 right_k[n] = acc_k
                 right_d[n] = acc_d
             for m in range(12):
-                left = g_vec[h, m]
                 for n in range(12):
-                    ke[m, n] += left * right_k[n]
-                    de[m, n] += left * right_d[n]
+                    ke[m, n] += g_vec[h, m] * right_k[n]
+                    de[m, n] += g_vec[h, m] * right_d[n]
         # Bending: Hessian of W = EI / 2 f, f = (A B - C^2) / A^3.
         if ei != 0.0:
             for g in range(gb):
-                for c in range(3):
-                    acc_a = 0.0
-                    acc_b = 0.0
-                    for k in range(4):
-                        acc_a += ds_b[g, k] * q[base + 3 * k + c]
-                        acc_b += dds_b[g, k] * q[base + 3 * k + c]
-                    a[c] = acc_a
-                    b[c] = acc_b
-                big_a = a[0] * a[0] + a[1] * a[1] + a[2] * a[2]
-                big_b = b[0] * b[0] + b[1] * b[1] + b[2] * b[2]
-                big_c = a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+                big_a, big_b, big_c = _bending_point(q, base, ds_b, dds_b, g, a, b)
                 gg = big_a * big_b - big_c * big_c
                 inv_a = 1.0 / big_a
                 inv_a3 = inv_a * inv_a * inv_a
@@ -645,44 +651,27 @@ def _tangent_kernel(
         # Drag: density |a| f_d(v_rel, t); K -= S^T d/da S', D -= S^T d/dv S.
         if with_drag:
             for g in range(gl):
-                for c in range(3):
-                    acc = 0.0
-                    acc_v = 0.0
-                    for k in range(4):
-                        acc += ds_l[g, k] * q[base + 3 * k + c]
-                        acc_v += s_l[g, k] * v[base + 3 * k + c]
-                    a[c] = acc
-                    w[c] = acc_v - current[c]
-                norm = np.sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2])
-                tl = a / norm
-                s = tl[0] * w[0] + tl[1] * w[1] + tl[2] * w[2]
-                normal_sq = 0.0
-                for c in range(3):
-                    b[c] = w[c] - s * tl[c]
-                    normal_sq += b[c] * b[c]
-                vn = np.sqrt(normal_sq)
+                norm, s, vn = _drag_point(q, v, current, base, s_l, ds_l, g, a, w, b)
                 abs_s = abs(s)
                 for i in range(3):
                     n_i = b[i] / vn if vn > 0.0 else 0.0
-                    g_i = c_normal * vn * b[i] + c_tangential * abs_s * s * tl[i]
+                    g_i = c_normal * vn * b[i] + c_tangential * abs_s * s * a[i]
                     for j in range(3):
                         n_j = b[j] / vn if vn > 0.0 else 0.0
                         delta = 1.0 if i == j else 0.0
-                        proj[i, j] = delta - tl[i] * tl[j]
+                        proj[i, j] = delta - a[i] * a[j]
                         dg_dv[i, j] = (
-                            c_normal * vn * (n_i * n_j + delta - tl[i] * tl[j])
-                            + 2.0 * c_tangential * abs_s * tl[i] * tl[j]
+                            c_normal * vn * (n_i * n_j + delta - a[i] * a[j])
+                            + 2.0 * c_tangential * abs_s * a[i] * a[j]
                         )
                         dg_dt[i, j] = c_normal * (
-                            -s * b[i] * n_j - vn * (tl[i] * w[j] + s * delta)
-                        ) + c_tangential * (2.0 * abs_s * tl[i] * w[j] + abs_s * s * delta)
-                        d_da[i, j] = -g_i * tl[j]
+                            -s * b[i] * n_j - vn * (a[i] * w[j] + s * delta)
+                        ) + c_tangential * (2.0 * abs_s * a[i] * w[j] + abs_s * s * delta)
+                        d_da[i, j] = -g_i * a[j]
                 for i in range(3):
                     for j in range(3):
-                        acc = 0.0
                         for m in range(3):
-                            acc += dg_dt[i, m] * proj[m, j]
-                        d_da[i, j] -= acc
+                            d_da[i, j] -= dg_dt[i, m] * proj[m, j]
                 for k in range(4):
                     for l in range(4):
                         f_q = weights_l[g] * s_l[g, k] * ds_l[g, l]
@@ -691,14 +680,11 @@ def _tangent_kernel(
                             for j in range(3):
                                 ke[3 * k + i, 3 * l + j] -= f_q * d_da[i, j]
                                 de[3 * k + i, 3 * l + j] += f_v * dg_dv[i, j]
-        # Scatter into the general banded form: ab[11 + i - j, j] += A[i, j].
-        for m in range(12):
-            for n in range(12):
-                stiffness[11 + m - n, base + n] += ke[m, n]
-                damping[11 + m - n, base + n] += de[m, n]
+        _add_to_band(stiffness, base, ke, False)
+        _add_to_band(damping, base, de, False)
 
 
-@numba.njit(cache=True, fastmath={"contract", "reassoc", "arcp", "afn", "nsz"})
+@numba.njit(cache=True, fastmath=_FASTMATH)
 def _added_mass_kernel(
     q: np.ndarray,
     out: np.ndarray,
@@ -709,20 +695,15 @@ def _added_mass_kernel(
     added_mass: float,
 ) -> None:  # pragma: no cover - compiled
     """``out`` = ``base_mass`` + m_a int S^T (I - t t^T) S dx, lower banded (12, N)."""
-    num_elements = q.size // 6 - 1
     out[:, :] = base_mass
     a = np.empty(3)
     me = np.empty((12, 12))
-    for e in range(num_elements):
+    for e in range(q.size // 6 - 1):
         base = 6 * e
         me[:, :] = 0.0
         for g in range(weights_l.size):
-            for c in range(3):
-                acc = 0.0
-                for k in range(4):
-                    acc += ds_l[g, k] * q[base + 3 * k + c]
-                a[c] = acc
-            norm_sq = a[0] * a[0] + a[1] * a[1] + a[2] * a[2]
+            _at_point(q, base, ds_l, g, a)
+            norm_sq = _dot(a, a)
             for k in range(4):
                 for l in range(4):
                     factor = added_mass * weights_l[g] * s_l[g, k] * s_l[g, l]
@@ -730,9 +711,7 @@ def _added_mass_kernel(
                         for j in range(3):
                             delta = 1.0 if i == j else 0.0
                             me[3 * k + i, 3 * l + j] += factor * (delta - a[i] * a[j] / norm_sq)
-        for m in range(12):
-            for n in range(m + 1):
-                out[m - n, base + n] += me[m, n]
+        _add_to_band(out, base, me, True)
 
 
 class AncfCableModel:
@@ -896,7 +875,7 @@ class AncfCableModel:
         gravity[:, :, 2] = gravity_element
         self.gravity_force = self._scatter(gravity)
         self._with_drag = self.water.density != 0.0
-        self._kernel_shapes = (
+        self._kernel_tables = (
             np.ascontiguousarray(ds_a),
             self._strain_operator_T,
             self._weights_a,
@@ -1027,7 +1006,7 @@ class AncfCableModel:
             u,
             out,
             self.gravity_force,
-            *self._kernel_shapes,
+            self._kernel_tables,
             self._kernel_coefficients,
             True,
             self._with_drag,
@@ -1054,7 +1033,7 @@ class AncfCableModel:
             self.current,
             out,
             zeros,
-            *self._kernel_shapes,
+            self._kernel_tables,
             self._kernel_coefficients,
             False,
             False,
@@ -1140,7 +1119,7 @@ class AncfCableModel:
             u,
             stiffness,
             damping,
-            *self._kernel_shapes,
+            self._kernel_tables,
             self._kernel_coefficients,
             self._with_drag,
         )
@@ -1167,8 +1146,8 @@ class AncfCableModel:
             self._checked(q, "q"),
             out,
             self.structural_mass_banded,
-            self._kernel_shapes[6],
-            self._kernel_shapes[7],
+            self._kernel_tables[6],
+            self._kernel_tables[7],
             self._weights_l,
             self.added_mass_per_length,
         )

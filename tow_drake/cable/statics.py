@@ -158,6 +158,19 @@ def _hanging_guess(
     )
 
 
+def _start_direction(load: np.ndarray, current: np.ndarray) -> tuple[np.ndarray, float]:
+    """Unit direction the start shape sags or hangs along, and where the current ramp starts.
+
+    Along ``load`` (the weight); for a weightless cable along the current, applied at
+    once (ramp start 1); with neither, straight down.
+    """
+    if load.any():
+        return load / np.linalg.norm(load), 0.0
+    if current.any():
+        return current / np.linalg.norm(current), 1.0
+    return np.array([0.0, 0.0, 1.0]), 1.0
+
+
 def _end_loads(model: AncfCableModel, end: CableEnd, current: np.ndarray) -> np.ndarray:
     load = np.zeros(3) if end.force is None else np.array(end.force, dtype=float)
     if end.drag_area:
@@ -263,13 +276,7 @@ def solve_static(
             if distance >= length:
                 q = model.straight_configuration(start_pos, end_pos)
             else:
-                direction = weight_direction
-                if not direction.any():
-                    direction = u_full.copy()
-                    ramp_start = 1.0
-                    if not direction.any():
-                        direction = np.array([0.0, 0.0, 1.0])
-                direction = direction / np.linalg.norm(direction)
+                direction, ramp_start = _start_direction(weight_direction, u_full)
                 q = _catenary_guess(model, start_pos, end_pos, direction)
         else:
             end_held = end_a if held_a else end_b
@@ -277,12 +284,7 @@ def solve_static(
             net = model.wet_weight_per_length * length * np.array([0.0, 0.0, 1.0])
             if end_free.force is not None:
                 net = net + np.asarray(end_free.force)
-            if not net.any():
-                net = u_full.copy()
-                ramp_start = 1.0
-                if not net.any():
-                    net = np.array([0.0, 0.0, 1.0])
-            direction = net / np.linalg.norm(net)
+            direction, ramp_start = _start_direction(net, u_full)
             if end_held.kind == "clamped":
                 # The clamp sets the start direction: ramp the end loads with the current.
                 direction = np.asarray(end_held.tangent) * (1.0 if held_a else -1.0)
