@@ -4,7 +4,7 @@ import math
 
 import numpy as np
 import pytest
-from pydrake.systems.analysis import Simulator
+from pydrake.systems.analysis import ResetIntegratorFromFlags, Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput
 
@@ -197,7 +197,8 @@ def test_regular_wave_drives_roll_to_analytic_amplitude():
     builder.Connect(source.GetOutputPort("roll_moment"), roll.GetInputPort("roll_moment"))
     logger = LogVectorOutput(roll.GetOutputPort("roll_angle"), builder, 0.05)
     simulator = Simulator(builder.Build())
-    simulator.get_mutable_integrator().set_target_accuracy(1e-7)
+    ResetIntegratorFromFlags(simulator, "runge_kutta5", 0.5)
+    simulator.get_mutable_integrator().set_target_accuracy(1e-8)
     c = roll_coefficients()
     settle = 9.0 / (c.damping_ratio * c.natural_frequency)
     simulator.AdvanceTo(settle + 2 * 2 * math.pi / omega)
@@ -293,8 +294,6 @@ def test_oblique_wave_keeps_heave_roll_pitch_on_analytic_steady_orbit():
 def test_jonswap_sea_drives_roll_on_analytic_superposition():
     # linear roll under 300 components, started on the steady orbit: phi(t) equals the sum
     # over components of Re(H(i omega_i) P_i exp(i omega_i t)), H the analytic response
-    from pydrake.systems.analysis import ResetIntegratorFromFlags
-
     field = WaveField.irregular(IrregularSeaParams(seed=5))
     loads = WaveLoads(field)
     phasors = field.amplitudes * (loads.cos_coefficients[1] - 1j * loads.sin_coefficients[1])
