@@ -418,19 +418,45 @@ class StateSpaceModel:
             * np.sum(np.abs(left @ self.B) ** 2, axis=1)
         )
 
-    def dominant_mode(self) -> tuple[float, float]:
+    def modal_output_std(self, u: np.ndarray) -> np.ndarray:
+        """Standard deviation of each pole's contribution to the outputs under input ``u``.
+
+        The forced response is split into the modal terms Re(C v_j z_j[k]) (z_j the modal
+        state driven by w_j B u); the value is the RMS over time and outputs. Same order as
+        :meth:`poles`. Measures which modes the data actually excite.
+        """
+        u2 = _as_signal("u", u)
+        poles = self.poles()
+        eigenvalues, vectors = np.linalg.eig(self.A)
+        order = [int(np.argmin(np.abs(eigenvalues - z))) for z in poles]
+        eigenvalues, vectors = eigenvalues[order], vectors[:, order]
+        modal_input = u2 @ (np.linalg.inv(vectors) @ self.B).T
+        modal_c = self.C @ vectors
+        values = np.empty(poles.size)
+        for mode, pole in enumerate(eigenvalues):
+            if abs(pole) >= 1.0:
+                values[mode] = np.inf
+                continue
+            state = scipy.signal.lfilter([0.0, 1.0], [1.0, -pole], modal_input[:, mode])
+            contribution = np.outer(state, modal_c[:, mode]).real
+            values[mode] = float(np.sqrt(np.mean(contribution**2)))
+        return values
+
+    def dominant_mode(self, u: np.ndarray | None = None) -> tuple[float, float]:
         """Natural period (s) and damping ratio of the dominant oscillatory pole pair.
 
-        Dominant: the complex pair with the largest :meth:`residues` (the pole pair that
-        carries most of the response, not a lightly damped but unexcited one). Natural
-        period 2 pi / |s| with s = ln(z) / dt. Raises ValueError if the model has no
-        complex pole pair.
+        Dominant: the complex pair with the largest :meth:`residues`, or, if an input
+        record ``u`` is given, the largest :meth:`modal_output_std` under that input (the
+        pole pair that carries most of the response, not a lightly damped but unexcited
+        one). Natural period 2 pi / |s| with s = ln(z) / dt. Raises ValueError if the model
+        has no complex pole pair.
         """
         natural_frequency, damping_ratio, _ = self.damping()
         oscillatory = np.abs(self.poles().imag) > 1e-9
         if not oscillatory.any():
             raise ValueError("the model has no oscillatory (complex) pole pair")
-        index = int(np.argmax(np.where(oscillatory, self.residues(), -1.0)))
+        weight = self.residues() if u is None else self.modal_output_std(u)
+        index = int(np.argmax(np.where(oscillatory, weight, -1.0)))
         return 2.0 * math.pi / natural_frequency[index], float(damping_ratio[index])
 
     def transfer_function(self, output: int = 0, input: int = 0) -> tuple[np.ndarray, np.ndarray]:

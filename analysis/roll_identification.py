@@ -1,0 +1,753 @@
+"""Identify the LNG carrier's wave-to-roll LTI model from simulated records (thesis 2).
+
+Simulates the linear roll model (:class:`tow_drake.ship_roll.ShipRoll`) with Drake under
+the thesis's regular wave and under a JONSWAP sea (:class:`tow_drake.waves.WaveLoadSource`),
+samples the roll moment and roll angle every 0.5 s, adds seeded white measurement noise
+(2 % of the roll standard deviation), identifies models of order 2-12 by
+:func:`tow_drake.sysid.n4sid` and :func:`tow_drake.sysid.ssest` on the first half of each
+record and judges them on the second half, as the thesis's Tables 10-11. It also writes the
+persistency-of-excitation analysis of the regular wave, the hold (ZOH / FOH) check, and a
+MIMO identification of the heave-roll-pitch model
+(:class:`tow_drake.ship_roll.ShipHeaveRollPitch`).
+
+Hold: the truth is simulated in continuous time with the continuous wave moment as input;
+sampled, that input is closest to one linear between samples, so the right discrete truth
+is the first-order-hold (FOH) discretisation (which has D != 0), not zero-order hold.
+
+Usage::
+
+    python analysis/roll_identification.py [--quick] [--output-dir DIR] [--seed N]
+
+Everything is written into the output folder at once (scratch folder, then rename).
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import math
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+import scipy.signal
+from pydrake.systems.analysis import ResetIntegratorFromFlags, Simulator
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import LogVectorOutput
+
+from tow_drake import sysid
+from tow_drake.output import atomic_output_dir
+from tow_drake.ship_roll import (
+    ShipHeaveRollPitch,
+    ShipRoll,
+    heave_roll_pitch_state_space,
+    linear_state_space,
+    roll_coefficients,
+)
+from tow_drake.waves import (
+    IrregularSeaParams,
+    RegularWaveParams,
+    WaveField,
+    WaveLoadSource,
+)
+
+SAMPLE_PERIOD = 0.5  # s, the thesis's sampling
+NOISE_FRACTION = 0.02  # measurement noise std / roll std
+THESIS_HIGH_ORDER_FIT = 79.5  # %, thesis Table 11
+THESIS_LOW_ORDER_FIT = 50.0  # %, thesis Table 11
+STEADY_STATE_START = 300.0  # s, regular-wave transient decays as exp(-zeta wn t): 1e-4 here
+BOW_QUARTERING = 3.0 * math.pi / 4.0  # rad, wave direction with heave, roll and pitch loads
+
+
+@dataclass
+class Record:
+    """A sampled input-output record: u (N, m), y (N, p) noisy, y_clean (N, p)."""
+
+    name: str
+    times: np.ndarray
+    u: np.ndarray
+    y: np.ndarray
+    y_clean: np.ndarray
+
+    @property
+    def half(self) -> int:
+        return self.times.size // 2
+
+    def estimation(self) -> tuple[np.ndarray, np.ndarray]:
+        return self.u[: self.half], self.y[: self.half]
+
+    def validation(self) -> tuple[np.ndarray, np.ndarray]:
+        return self.u[self.half :], self.y[self.half :]
+
+
+def simulate_roll(field: WaveField, duration: float, *, variant: str = "linear"):
+    """Drake: wave moment -> roll model; returns sample times, moment, roll angle."""
+    builder = DiagramBuilder()
+    source = builder.AddSystem(WaveLoadSource(field))
+    roll = builder.AddSystem(ShipRoll(variant=variant))
+    builder.Connect(source.GetOutputPort("roll_moment"), roll.GetInputPort("roll_moment"))
+    moment_log = LogVectorOutput(source.GetOutputPort("roll_moment"), builder, SAMPLE_PERIOD)
+    roll_log = LogVectorOutput(roll.GetOutputPort("roll_angle"), builder, SAMPLE_PERIOD)
+    simulator = Simulator(builder.Build())
+    ResetIntegratorFromFlags(simulator, "runge_kutta5", SAMPLE_PERIOD)
+    simulator.get_mutable_integrator().set_target_accuracy(1e-8)
+    simulator.AdvanceTo(duration)
+    context = simulator.get_context()
+    times = moment_log.FindLog(context).sample_times()
+    return times, moment_log.FindLog(context).data()[0], roll_log.FindLog(context).data()[0]
+
+
+def simulate_heave_roll_pitch(field: WaveField, duration: float):
+    """Drake: wave loads -> 3-DOF ship; returns times, [elevation, roll moment], motion."""
+    builder = DiagramBuilder()
+    source = builder.AddSystem(WaveLoadSource(field))
+    ship = builder.AddSystem(ShipHeaveRollPitch())
+    builder.Connect(source.GetOutputPort("wave_loads"), ship.GetInputPort("wave_loads"))
+    elevation_log = LogVectorOutput(source.GetOutputPort("elevation"), builder, SAMPLE_PERIOD)
+    moment_log = LogVectorOutput(source.GetOutputPort("roll_moment"), builder, SAMPLE_PERIOD)
+    motion_log = LogVectorOutput(ship.GetOutputPort("motion"), builder, SAMPLE_PERIOD)
+    simulator = Simulator(builder.Build())
+    ResetIntegratorFromFlags(simulator, "runge_kutta5", SAMPLE_PERIOD)
+    simulator.get_mutable_integrator().set_target_accuracy(1e-8)
+    simulator.AdvanceTo(duration)
+    context = simulator.get_context()
+    times = motion_log.FindLog(context).sample_times()
+    inputs = np.column_stack(
+        [elevation_log.FindLog(context).data()[0], moment_log.FindLog(context).data()[0]]
+    )
+    return times, inputs, motion_log.FindLog(context).data().T
+
+
+def add_noise(y: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+    """White Gaussian noise of NOISE_FRACTION times each channel's standard deviation."""
+    return y + NOISE_FRACTION * np.std(y, axis=0) * rng.standard_normal(y.shape)
+
+
+def make_record(name: str, times, u, y_clean, rng) -> Record:
+    u2 = np.asarray(u, dtype=float).reshape(times.size, -1)
+    y2 = np.asarray(y_clean, dtype=float).reshape(times.size, -1)
+    return Record(name, times, u2, add_noise(y2, rng), y2)
+
+
+# ---------------------------------------------------------------------------------------
+# Model descriptions
+# ---------------------------------------------------------------------------------------
+
+
+def discretised_truth(method: str) -> sysid.StateSpaceModel:
+    """The true linear roll model discretised with ``method`` ('zoh' or 'foh')."""
+    Ad, Bd, Cd, Dd, _ = scipy.signal.cont2discrete(linear_state_space(), SAMPLE_PERIOD, method)
+    return sysid.StateSpaceModel(Ad, Bd, Cd, Dd, SAMPLE_PERIOD, method=f"truth-{method}")
+
+
+def step_character(model: sysid.StateSpaceModel, duration: float = 600.0) -> dict:
+    """Step-response features: final value, overshoot, 5 % settling time, description."""
+    if not model.is_stable():
+        return {"character": "divergent (unstable)", "settling_time": math.inf}
+    t, y = model.step_response(int(duration / model.dt))
+    response = y[:, 0, 0]
+    final = float(np.real(model.frequency_response([0.0])[0, 0, 0]))
+    scale = max(abs(final), np.max(np.abs(response)), 1e-300)
+    outside = np.flatnonzero(np.abs(response - final) > 0.05 * scale)
+    settling = float(t[outside[-1]]) if outside.size else 0.0
+    overshoot = float(np.max(response) / final - 1.0) if final > 0 else math.nan
+    character = "long-term response" if settling > 60.0 else "short-term response"
+    if settling >= t[-1]:
+        character = "not settled in the window"
+    return {
+        "character": character,
+        "settling_time": settling,
+        "overshoot": overshoot,
+        "static_gain": final,
+    }
+
+
+def describe(model: sysid.StateSpaceModel, record: Record, label: str, order: int) -> dict:
+    """Row of the order table: validation fit, stability, poles, step character."""
+    u_val, y_val = record.validation()
+    _, fit, _ = sysid.compare(model, u_val, y_val)
+    try:
+        period, damping = model.dominant_mode(u_val)
+    except ValueError:
+        period, damping = math.nan, math.nan
+    poles = model.poles()
+    step = step_character(model)
+    return {
+        "record": record.name,
+        "method": label,
+        "order": order,
+        "fit_validation_percent": float(np.min(fit)),
+        "stable": model.is_stable(),
+        "max_pole_modulus": float(np.max(np.abs(poles))),
+        "dominant_period_s": period,
+        "dominant_damping_ratio": damping,
+        "step_response": step["character"],
+        "settling_time_s": step["settling_time"],
+        "poles": " ".join(f"{p.real:+.4f}{p.imag:+.4f}j" for p in poles),
+    }
+
+
+def identify_orders(record: Record, orders, *, quick: bool, use_sippy: bool):
+    """n4sid, the MATLAB-default-like n4sid, ssest (and SIPPY's N4SID) at each order."""
+    u_est, y_est = record.estimation()
+    rows, models = [], {}
+    sippy = None
+    if use_sippy:
+        try:
+            import sippy_unipi as sippy
+        except ImportError:
+            sippy = None
+    for order in orders:
+        candidates = {
+            "n4sid": lambda o=order: sysid.n4sid(u_est, y_est, o, SAMPLE_PERIOD),
+            "n4sid D=0, unstabilised": lambda o=order: sysid.n4sid(
+                u_est, y_est, o, SAMPLE_PERIOD, feedthrough=False, stabilize=False
+            ),
+            "ssest": lambda o=order: sysid.ssest(
+                u_est, y_est, o, SAMPLE_PERIOD, max_evaluations=60 if quick else 400
+            ),
+        }
+        if sippy is not None:
+
+            def run_sippy(o=order):
+                result = sippy.system_identification(
+                    y_est[:, 0], u_est[:, 0], "N4SID", SS_fixed_order=o, tsample=SAMPLE_PERIOD
+                )
+                return sysid.StateSpaceModel(
+                    result.A, result.B, result.C, result.D, SAMPLE_PERIOD, method="sippy"
+                )
+
+            candidates["SIPPY N4SID"] = run_sippy
+        for label, estimate in candidates.items():
+            start = time.perf_counter()
+            with np.errstate(all="ignore"):
+                model = estimate()
+                row = describe(model, record, label, order)
+            row["time_s"] = time.perf_counter() - start
+            rows.append(row)
+            models[(label, order)] = model
+    return rows, models
+
+
+# ---------------------------------------------------------------------------------------
+# Writers and plots
+# ---------------------------------------------------------------------------------------
+
+TABLE_COLUMNS = [
+    "record",
+    "method",
+    "order",
+    "fit_validation_percent",
+    "stable",
+    "dominant_period_s",
+    "dominant_damping_ratio",
+    "max_pole_modulus",
+    "step_response",
+    "settling_time_s",
+    "time_s",
+    "poles",
+]
+
+
+def _format(value) -> str:
+    if isinstance(value, bool):
+        return "stable" if value else "unstable"
+    if isinstance(value, float):
+        if not math.isfinite(value):
+            return str(value)
+        return f"{value:.4g}" if abs(value) < 1e4 else f"{value:.3e}"
+    return str(value)
+
+
+def write_table(rows: list[dict], folder: Path, stem: str, columns=TABLE_COLUMNS) -> None:
+    with open(folder / f"{stem}.csv", "w", newline="") as handle:
+        writer = csv.DictWriter(handle, fieldnames=columns, extrasaction="ignore")
+        writer.writeheader()
+        writer.writerows(rows)
+    shown = [c for c in columns if c != "poles"]
+    lines = ["| " + " | ".join(shown) + " |", "|" + "---|" * len(shown)]
+    for row in rows:
+        lines.append("| " + " | ".join(_format(row.get(c, "")) for c in shown) + " |")
+    (folder / f"{stem}.md").write_text("\n".join(lines) + "\n")
+
+
+def write_transfer_functions(models: dict, folder: Path) -> None:
+    """Coefficients of H(z) in descending powers of z, as the thesis's Table 6."""
+    lines = ["# Transfer-function coefficients H(z) = B(z) / A(z), descending powers of z", ""]
+    with open(folder / "transfer_functions.csv", "w", newline="") as handle:
+        writer = csv.writer(handle)
+        writer.writerow(["model", "power_of_z", "numerator_b", "denominator_a"])
+        for name, model in models.items():
+            numerator, denominator = model.transfer_function()
+            lines += [f"## {name}", "", "| power of z | b | a |", "|---|---|---|"]
+            for k, (b, a) in enumerate(zip(numerator, denominator, strict=True)):
+                power = model.order - k
+                writer.writerow([name, power, f"{b:.6e}", f"{a:.6e}"])
+                lines.append(f"| z^{power} | {b:+.6e} | {a:+.6e} |")
+            lines.append("")
+    (folder / "transfer_functions.md").write_text("\n".join(lines))
+
+
+def plot_pole_zero(models: dict, path: Path) -> None:
+    fig, ax = plt.subplots(figsize=(6, 6))
+    angle = np.linspace(0, 2 * np.pi, 400)
+    ax.plot(np.cos(angle), np.sin(angle), "k-", linewidth=0.8)
+    for (name, model), color in zip(models.items(), plt.cm.tab10.colors, strict=False):
+        poles = model.poles()
+        zeros = model.zeros(output=0, input=0)
+        ax.plot(poles.real, poles.imag, "x", color=color, markersize=8, label=f"{name} poles")
+        ax.plot(zeros.real, zeros.imag, "o", color=color, mfc="none", label=f"{name} zeros")
+    ax.set_aspect("equal")
+    ax.set_xlim(-1.3, 1.6)
+    ax.set_ylim(-1.3, 1.3)
+    ax.set_xlabel("Re z")
+    ax.set_ylabel("Im z")
+    ax.set_title("Pole-zero map (z-plane)")
+    ax.legend(fontsize=7, loc="lower left")
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def plot_steps(models: dict, path: Path, duration: float = 300.0) -> None:
+    fig, ax = plt.subplots(figsize=(7, 4))
+    for name, model in models.items():
+        t, y = model.step_response(int(duration / model.dt))
+        ax.plot(t, np.degrees(y[:, 0, 0]) * 1e9, label=name)
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("roll per unit moment (deg / GN m)")
+    ax.set_title("Step response")
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def true_frequency_response(omega: np.ndarray) -> np.ndarray:
+    """Frequency response of the continuous linear roll model at s = j omega, (K,)."""
+    A, B, C, D = linear_state_space()
+    return np.array([(C @ np.linalg.solve(1j * w * np.eye(2) - A, B) + D)[0, 0] for w in omega])
+
+
+def plot_bode(models: dict, path: Path, band=(0.26, 2.1), wave_frequency=None) -> None:
+    omega = np.logspace(-1.5, math.log10(math.pi / SAMPLE_PERIOD), 400)
+    truth = true_frequency_response(omega)
+    fig, (ax_mag, ax_phase) = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
+    ax_mag.loglog(omega, np.abs(truth), "k-", linewidth=2.5, alpha=0.5, label="true linear model")
+    ax_phase.semilogx(omega, np.degrees(np.unwrap(np.angle(truth))), "k-", linewidth=2.5, alpha=0.5)
+    for name, model in models.items():
+        response = model.frequency_response(omega)[:, 0, 0]
+        ax_mag.loglog(omega, np.abs(response), label=name)
+        ax_phase.semilogx(omega, np.degrees(np.unwrap(np.angle(response))))
+    for ax in (ax_mag, ax_phase):
+        ax.axvspan(*band, color="tab:blue", alpha=0.08)
+        if wave_frequency is not None:
+            ax.axvline(wave_frequency, color="tab:red", linestyle=":")
+        ax.grid(alpha=0.3, which="both")
+    ax_mag.set_ylabel("|H| (rad / N m)")
+    ax_phase.set_ylabel("phase (deg)")
+    ax_phase.set_xlabel("angular frequency (rad/s)")
+    ax_mag.set_title("Bode: identified vs true (shaded: JONSWAP band; dotted: regular wave)")
+    ax_mag.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def plot_validation(record: Record, models: dict, path: Path, window: float = 300.0) -> None:
+    u_val, y_val = record.validation()
+    t = record.times[record.half :]
+    shown = t < t[0] + window
+    fig, ax = plt.subplots(figsize=(9, 4))
+    ax.plot(t[shown], np.degrees(y_val[shown, 0]), "k.", markersize=2, label="measured (noisy)")
+    for name, model in models.items():
+        y_hat, fit, _ = sysid.compare(model, u_val, y_val)
+        ax.plot(t[shown], np.degrees(y_hat[shown, 0]), label=f"{name}: fit {np.min(fit):.1f} %")
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("roll (deg)")
+    ax.set_title(f"Validation ({record.name}, second half of the record)")
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def plot_singular_values(records: list[Record], path: Path) -> None:
+    fig, ax = plt.subplots(figsize=(7, 4))
+    for record in records:
+        values = sysid.hankel_singular_values(*record.estimation())
+        ax.semilogy(
+            np.arange(1, values.size + 1), values / values[0], "o-", markersize=3, label=record.name
+        )
+    ax.axvline(2.5, color="tab:red", linestyle="--", label="order 2 (truth)")
+    ax.set_xlabel("index")
+    ax.set_ylabel("singular value / largest")
+    ax.set_title("Subspace (PO-MOESP) singular values for the order choice")
+    ax.legend()
+    ax.grid(alpha=0.3, which="both")
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+# ---------------------------------------------------------------------------------------
+# Analyses
+# ---------------------------------------------------------------------------------------
+
+
+def hold_check(record: Record) -> dict:
+    """Validation fits of the exact model discretised by zero- and first-order hold."""
+    u_val, y_val = record.validation()
+    return {
+        method: float(np.min(sysid.compare(discretised_truth(method), u_val, y_val)[1]))
+        for method in ("zoh", "foh")
+    }
+
+
+def persistency_analysis(regular: Record, jonswap: Record, wave_frequency: float) -> dict:
+    """Why a single regular wave cannot determine the model (persistency of excitation)."""
+    depth = 20
+    regular_pe = sysid.input_persistency(regular.u, depth)
+    jonswap_pe = sysid.input_persistency(jonswap.u, depth)
+    steady = regular.times >= STEADY_STATE_START
+    u_steady, y_steady = regular.u[steady], regular.y[steady]
+    half = u_steady.shape[0] // 2
+    truth_response = true_frequency_response(
+        np.array([wave_frequency, roll_coefficients().natural_frequency])
+    )
+    models, rows = {}, []
+    for order in (2, 4):
+        model = sysid.n4sid(u_steady[:half], y_steady[:half], order, SAMPLE_PERIOD)
+        models[f"steady regular, n4sid order {order}"] = model
+    for name, model in models.items():
+        _, fit_regular, _ = sysid.compare(model, u_steady[half:], y_steady[half:])
+        _, fit_jonswap, _ = sysid.compare(model, *jonswap.validation())
+        response = model.frequency_response(
+            np.array([wave_frequency, roll_coefficients().natural_frequency])
+        )[:, 0, 0]
+        try:
+            period, damping = model.dominant_mode(jonswap.validation()[0])
+        except ValueError:
+            period, damping = math.nan, math.nan
+        rows.append(
+            {
+                "model": name,
+                "fit_on_regular_validation": float(np.min(fit_regular)),
+                "fit_on_jonswap_validation": float(np.min(fit_jonswap)),
+                "gain_ratio_at_wave_frequency": float(abs(response[0] / truth_response[0])),
+                "phase_error_at_wave_frequency_deg": float(
+                    np.degrees(np.angle(response[0] / truth_response[0]))
+                ),
+                "gain_ratio_at_roll_natural_frequency": float(abs(response[1] / truth_response[1])),
+                "dominant_period_s": period,
+                "dominant_damping_ratio": damping,
+                "stable": model.is_stable(),
+            }
+        )
+    return {
+        "depth": depth,
+        "regular": {k: v for k, v in regular_pe.items() if k != "singular_values"},
+        "jonswap": {k: v for k, v in jonswap_pe.items() if k != "singular_values"},
+        "regular_singular_values": regular_pe["singular_values"].tolist(),
+        "jonswap_singular_values": jonswap_pe["singular_values"].tolist(),
+        "steady_state_models": rows,
+        "models": models,
+    }
+
+
+def write_persistency(
+    result: dict, fits_regular: list[dict], wave_frequency: float, folder: Path
+) -> None:
+    regular, jonswap = result["regular"], result["jonswap"]
+    best = max(fits_regular, key=lambda r: r["fit_validation_percent"])
+    lines = [
+        "# Regular wave: persistency of excitation",
+        "",
+        f"The thesis's regular wave is one sinusoid, omega = {wave_frequency:.4f} rad/s. A "
+        "sinusoid is persistently exciting of order 2 only: its input Hankel matrix with "
+        f"{result['depth']} lags has numerical rank {regular['numerical_rank']} (singular "
+        f"values above 1e-8 of the largest; condition number {regular['condition_number']:.3e}),"
+        f" against rank {jonswap['numerical_rank']} (condition {jonswap['condition_number']:.3e})"
+        " for the JONSWAP input. The data then fix two real numbers of the frequency response "
+        "— gain and phase at omega — and nothing else: any stable model with that gain and "
+        "phase fits the steady-state record equally well.",
+        "",
+        f"On the whole regular-wave record (start-up transient included) the best validation "
+        f"fit here is {best['fit_validation_percent']:.1f} % ({best['method']}, order "
+        f"{best['order']}): the noise floor (2 % noise), because the model is linear and "
+        "the start-up transient excites the roll mode once. The thesis's 79.5 % (high order) "
+        "and 50 % (low order) therefore measure the model structure (hold, feedthrough, "
+        "nonlinearity of the CFD ship, record length), not the dynamics: on a single "
+        "sinusoid the fit cannot tell a right model from a wrong one, as the two models "
+        "below show.",
+        "",
+        f"Two models identified on the steady-state part only (t >= {STEADY_STATE_START:.0f} s):",
+        "",
+        "| model | fit, regular validation (%) | fit, JONSWAP validation (%) | gain ratio at "
+        "wave omega | phase error at wave omega (deg) | gain ratio at roll omega_n | "
+        "dominant period (s) | damping ratio | stable |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for row in result["steady_state_models"]:
+        lines.append(
+            f"| {row['model']} | {row['fit_on_regular_validation']:.1f} | "
+            f"{row['fit_on_jonswap_validation']:.1f} | "
+            f"{row['gain_ratio_at_wave_frequency']:.3f} | "
+            f"{row['phase_error_at_wave_frequency_deg']:.2f} | "
+            f"{row['gain_ratio_at_roll_natural_frequency']:.3f} | "
+            f"{row['dominant_period_s']:.3f} | {row['dominant_damping_ratio']:.4f} | "
+            f"{row['stable']} |"
+        )
+    lines += [
+        "",
+        "Both match the truth at the wave frequency (gain ratio ~1, phase error ~0) and fit "
+        "the regular-wave validation at the noise floor, yet their responses elsewhere — at "
+        "the roll natural frequency, and so on the JONSWAP validation — differ: the model is "
+        "determined only at the excitation frequency.",
+        "",
+    ]
+    (folder / "persistency.md").write_text("\n".join(lines))
+
+
+def mimo_analysis(duration: float, rng: np.random.Generator, orders, quick: bool) -> dict:
+    """Wave elevation and roll moment -> heave, roll, pitch of the 3-DOF ship model."""
+    field = WaveField.irregular(IrregularSeaParams(direction=BOW_QUARTERING, seed=11))
+    times, inputs, motion = simulate_heave_roll_pitch(field, duration)
+    record = make_record("mimo bow-quartering JONSWAP", times, inputs, motion, rng)
+    rows = []
+    for order in orders:
+        for label, estimate in (
+            ("n4sid", lambda o=order: sysid.n4sid(*record.estimation(), o, SAMPLE_PERIOD)),
+            (
+                "ssest",
+                lambda o=order: sysid.ssest(
+                    *record.estimation(), o, SAMPLE_PERIOD, max_evaluations=40 if quick else 200
+                ),
+            ),
+        ):
+            start = time.perf_counter()
+            model = estimate()
+            _, fit, _ = sysid.compare(model, *record.validation())
+            rows.append(
+                {
+                    "method": label,
+                    "order": order,
+                    "fit_heave_percent": float(fit[0]),
+                    "fit_roll_percent": float(fit[1]),
+                    "fit_pitch_percent": float(fit[2]),
+                    "stable": model.is_stable(),
+                    "time_s": time.perf_counter() - start,
+                }
+            )
+    A, B, C, D = heave_roll_pitch_state_space()
+    del A, B, C, D
+    return {"rows": rows, "record": record}
+
+
+# ---------------------------------------------------------------------------------------
+# Main
+# ---------------------------------------------------------------------------------------
+
+
+def parse_arguments(argv: list[str] | None) -> argparse.Namespace:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--output-dir", type=Path, default=Path("output/roll_identification"))
+    parser.add_argument("--quick", action="store_true", help="short records, three orders")
+    parser.add_argument(
+        "--duration",
+        type=float,
+        default=None,
+        help="record length (s); default 3600, 900 with --quick",
+    )
+    parser.add_argument("--seed", type=int, default=0, help="seed of the noise and the sea")
+    parser.add_argument("--no-sippy", action="store_true", help="skip SIPPY's N4SID rows")
+    return parser.parse_args(argv)
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = parse_arguments(argv)
+    duration = args.duration or (900.0 if args.quick else 3600.0)
+    orders = [2, 4, 8] if args.quick else list(range(2, 13))
+    mimo_orders = [6] if args.quick else [6, 8]
+    rng = np.random.default_rng(args.seed)
+    coefficients = roll_coefficients()
+    wave = RegularWaveParams()
+    wave_frequency = wave.frequency()
+    started = time.perf_counter()
+
+    print(f"simulating {duration:.0f} s of regular wave and JONSWAP sea with Drake ...")
+    regular = make_record(
+        "regular wave", *simulate_roll(WaveField.regular(wave), duration), rng=rng
+    )
+    jonswap = make_record(
+        "JONSWAP",
+        *simulate_roll(WaveField.irregular(IrregularSeaParams(seed=args.seed + 1)), duration),
+        rng=rng,
+    )
+    records = [jonswap, regular]
+
+    rows, all_models = [], {}
+    for record in records:
+        print(f"identifying orders {orders} on {record.name} ...")
+        record_rows, models = identify_orders(
+            record, orders, quick=args.quick, use_sippy=not args.no_sippy
+        )
+        rows += record_rows
+        all_models[record.name] = models
+    holds = {record.name: hold_check(record) for record in records}
+    truth_rows = [
+        describe(discretised_truth("foh"), record, "true model (FOH)", 2) for record in records
+    ]
+    persistency = persistency_analysis(regular, jonswap, wave_frequency)
+    print("MIMO identification on the heave-roll-pitch model ...")
+    mimo = mimo_analysis(duration, rng, mimo_orders, args.quick)
+
+    acceptance_rows = [
+        r
+        for r in rows
+        if r["record"] == "JONSWAP" and r["method"] == "ssest" and 2 <= r["order"] <= 4
+    ]
+    acceptance = []
+    for row in acceptance_rows:
+        period_error = row["dominant_period_s"] / coefficients.natural_period - 1.0
+        damping_error = row["dominant_damping_ratio"] / coefficients.damping_ratio - 1.0
+        acceptance.append(
+            {
+                "order": row["order"],
+                "fit_validation_percent": row["fit_validation_percent"],
+                "stable": row["stable"],
+                "period_s": row["dominant_period_s"],
+                "period_error_percent": 100.0 * period_error,
+                "damping_ratio": row["dominant_damping_ratio"],
+                "damping_error_percent": 100.0 * damping_error,
+                "passes": bool(
+                    row["fit_validation_percent"] >= 95.0
+                    and row["stable"]
+                    and abs(period_error) <= 0.01
+                    and abs(damping_error) <= 0.10
+                ),
+            }
+        )
+
+    with atomic_output_dir(args.output_dir) as folder:
+        write_table(truth_rows + rows, folder, "order_table")
+        low = all_models["JONSWAP"][("ssest", 2)]
+        high = all_models["JONSWAP"][("n4sid", max(orders))]
+        chosen = {
+            "ssest order 2 (JONSWAP)": low,
+            f"n4sid order {max(orders)} (JONSWAP)": high,
+            "true model, FOH": discretised_truth("foh"),
+        }
+        write_transfer_functions(chosen, folder)
+        plot_pole_zero(chosen, folder / "pole_zero.png")
+        plot_steps(chosen, folder / "step_response.png")
+        plot_bode(
+            {**chosen, **persistency["models"]},
+            folder / "bode.png",
+            wave_frequency=wave_frequency,
+        )
+        plot_validation(
+            jonswap,
+            {k: v for k, v in chosen.items() if "true" not in k},
+            folder / "validation_jonswap.png",
+        )
+        plot_validation(
+            regular,
+            {
+                f"n4sid order {o} (regular)": all_models["regular wave"][("n4sid", o)]
+                for o in (2, max(orders))
+            },
+            folder / "validation_regular.png",
+        )
+        plot_singular_values(records, folder / "singular_values.png")
+        write_persistency(
+            persistency,
+            [r for r in rows if r["record"] == "regular wave"],
+            wave_frequency,
+            folder,
+        )
+        write_table(
+            mimo["rows"],
+            folder,
+            "mimo_table",
+            columns=[
+                "method",
+                "order",
+                "fit_heave_percent",
+                "fit_roll_percent",
+                "fit_pitch_percent",
+                "stable",
+                "time_s",
+            ],
+        )
+        summary = {
+            "duration_s": duration,
+            "sample_period_s": SAMPLE_PERIOD,
+            "noise_fraction": NOISE_FRACTION,
+            "noise_floor_fit_percent": 100.0 * (1.0 - NOISE_FRACTION),
+            "thesis_fits_percent": {
+                "high_order": THESIS_HIGH_ORDER_FIT,
+                "low_order": THESIS_LOW_ORDER_FIT,
+            },
+            "truth": {
+                "natural_period_s": coefficients.natural_period,
+                "damping_ratio": coefficients.damping_ratio,
+            },
+            "hold_check_fit_percent": holds,
+            "jonswap_ssest_acceptance": acceptance,
+            "persistency": {k: v for k, v in persistency.items() if k != "models"},
+            "mimo": mimo["rows"],
+            "order_table": rows,
+            "wall_time_s": time.perf_counter() - started,
+        }
+        (folder / "summary.json").write_text(json.dumps(summary, indent=2, default=float))
+        lines = [
+            "# Roll identification summary",
+            "",
+            f"Records: {duration:.0f} s sampled at {SAMPLE_PERIOD} s, noise "
+            f"{100 * NOISE_FRACTION:.0f} % of the roll std (noise floor "
+            f"{100 * (1 - NOISE_FRACTION):.0f} % fit); first half estimation, second half "
+            "validation.",
+            f"Truth: natural period {coefficients.natural_period:.4f} s, damping ratio "
+            f"{coefficients.damping_ratio:.3f}.",
+            "",
+            "Hold check (validation fit of the exact model discretised):",
+        ]
+        for name, fits in holds.items():
+            lines.append(f"- {name}: ZOH {fits['zoh']:.1f} %, FOH {fits['foh']:.1f} %")
+        lines += [
+            "",
+            "JONSWAP, ssest at orders 2-4 (acceptance: fit >= 95 %, stable, period "
+            "within 1 %, damping within 10 %):",
+        ]
+        for a in acceptance:
+            lines.append(
+                f"- order {a['order']}: fit {a['fit_validation_percent']:.2f} %, stable "
+                f"{a['stable']}, period {a['period_s']:.4f} s ({a['period_error_percent']:+.3f}"
+                f" %), damping {a['damping_ratio']:.4f} ({a['damping_error_percent']:+.2f} %)"
+                f" -> {'pass' if a['passes'] else 'FAIL'}"
+            )
+        lines += ["", "MIMO (elevation, roll moment -> heave, roll, pitch), validation fits:"]
+        for r in mimo["rows"]:
+            lines.append(
+                f"- {r['method']} order {r['order']}: heave {r['fit_heave_percent']:.1f} %, "
+                f"roll {r['fit_roll_percent']:.1f} %, pitch {r['fit_pitch_percent']:.1f} %"
+            )
+        lines += ["", "Order table: order_table.md; regular wave: persistency.md."]
+        (folder / "summary.md").write_text("\n".join(lines) + "\n")
+    print((args.output_dir / "summary.md").read_text())
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
