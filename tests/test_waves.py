@@ -195,7 +195,7 @@ def test_regular_wave_drives_roll_to_analytic_amplitude():
     source = builder.AddSystem(source_system)
     roll = builder.AddSystem(ShipRoll())
     builder.Connect(source.GetOutputPort("roll_moment"), roll.GetInputPort("roll_moment"))
-    logger = LogVectorOutput(roll.GetOutputPort("roll_angle"), builder, 0.05)
+    logger = LogVectorOutput(roll.GetOutputPort("roll_angle"), builder, 0.5)
     simulator = Simulator(builder.Build())
     ResetIntegratorFromFlags(simulator, "runge_kutta5", 0.5)
     simulator.get_mutable_integrator().set_target_accuracy(1e-8)
@@ -203,16 +203,19 @@ def test_regular_wave_drives_roll_to_analytic_amplitude():
     settle = 9.0 / (c.damping_ratio * c.natural_frequency)
     simulator.AdvanceTo(settle + 2 * 2 * math.pi / omega)
     log = logger.FindLog(simulator.get_context())
-    steady = log.data()[0][log.sample_times() > settle]
-    measured = 0.5 * (steady.max() - steady.min())
-    moment_amplitude = np.max(
-        np.abs(source_system.wave_loads.roll_moment(np.linspace(0, 14, 2001)))
+    steady = log.sample_times() > settle
+    # amplitude of the least-squares sinusoid at omega through the steady samples
+    basis = np.column_stack(
+        [np.cos(omega * log.sample_times()[steady]), np.sin(omega * log.sample_times()[steady])]
     )
+    fit, *_ = np.linalg.lstsq(basis, log.data()[0][steady], rcond=None)
+    measured = np.hypot(*fit)
+    moment_amplitude = abs(source_system.wave_loads.sin_coefficients[1, 0]) * wave.amplitude
     # closed form |phi / F| = 1 / |C - (I + J) omega^2 + i N1 omega|
     expected = moment_amplitude / abs(
         c.restoring - c.total_inertia * omega**2 + 1j * c.linear_damping * omega
     )
-    assert measured == pytest.approx(expected, rel=2e-3)
+    assert measured == pytest.approx(expected, rel=5e-4)
     assert math.degrees(expected) == pytest.approx(7.6, abs=0.2)  # thesis wave: about 7.6 deg
 
 
