@@ -172,6 +172,8 @@ def animate(result, path: Path) -> None:
     recorder = MeshcatRecorder()
     extent = max(np.ptp(towing[0]), np.ptp(towing[1]), 200.0) + 200.0
     recorder.add_water_surface(size=2 * extent, center_ned=[towing[0].mean(), towing[1].mean(), 0])
+    center = [towing[0].mean() - 60.0, towing[1].mean(), 20.0]
+    recorder.look_at(center, 0.8 * extent)
     recorder.add_hull("towing_vehicle", s.towing_vehicle.length, 0.143 * s.towing_vehicle.length)
     recorder.add_hull("towfish", s.towfish.length, 0.143 * s.towfish.length, FISH_COLOR)
     recorder.start()

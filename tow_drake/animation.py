@@ -56,6 +56,14 @@ class MeshcatRecorder:
         self._frames_per_second = frames_per_second
         self._recording = False
 
+    def look_at(self, target_ned, distance: float) -> None:
+        """Place the camera ``distance`` (m) from ``target_ned``, above and to one side."""
+        target = _NED_TO_DISPLAY @ np.asarray(target_ned, dtype=float)
+        offset = distance * np.array([-0.55, -0.65, 0.5])
+        self.meshcat.SetProperty("/Cameras/default/rotated/<object>", "far", 20.0 * distance)
+        self.meshcat.SetCameraPose(target + offset, target)
+        self.meshcat.SetProperty("/Grid", "visible", False)
+
     def add_water_surface(self, size: float = 400.0, center_ned: Sequence[float] = (0, 0, 0)):
         """A thin translucent slab whose top is the sea surface z = 0."""
         self.meshcat.SetObject("/water", Box(size, size, 0.05), WATER_COLOR)
