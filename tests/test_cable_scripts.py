@@ -2,28 +2,18 @@
 
 import importlib.util
 import json
-from pathlib import Path
 
 import numpy as np
 import pytest
 
-ROOT = Path(__file__).resolve().parents[1]
 CASE5_FREE_END = (186.377, 72.563)  # (m) issue 3 case 5, offset and depth
 CASE5_BODY_END = (113.075, 157.239)  # (m)
 END_TOLERANCE = 0.04  # (m)
 
 
-def load_script(relative_path: str):
-    path = ROOT / relative_path
-    spec = importlib.util.spec_from_file_location(path.stem, path)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
-def test_towing_short_run_writes_plots_summary_and_animation(tmp_path):
+def test_towing_short_run_writes_plots_summary_and_animation(tmp_path, script):
     output = tmp_path / "cable_towing"
-    summary = load_script("diagrams/cable_towing.py").main(
+    summary = script("diagrams/cable_towing.py").main(
         ["--duration", "1", "--output-dir", str(output)]
     )
     for name in (
@@ -44,9 +34,9 @@ def test_towing_short_run_writes_plots_summary_and_animation(tmp_path):
     assert [p.name for p in tmp_path.iterdir()] == ["cable_towing"]
 
 
-def test_towing_with_moving_tow_point_and_end_body(tmp_path):
+def test_towing_with_moving_tow_point_and_end_body(tmp_path, script):
     """Towing at 1 m/s in still water is case 5 seen from the tow point."""
-    summary = load_script("diagrams/cable_towing.py").main(
+    summary = script("diagrams/cable_towing.py").main(
         [
             "--duration",
             "1",
@@ -65,16 +55,17 @@ def test_towing_with_moving_tow_point_and_end_body(tmp_path):
     assert not (tmp_path / "tow" / "animation.html").exists()
 
 
-def test_towing_rejects_bad_arguments(tmp_path):
-    script = load_script("diagrams/cable_towing.py")
+def test_towing_rejects_bad_arguments(tmp_path, script):
     with pytest.raises(SystemExit):
-        script.main(["--duration", "0", "--output-dir", str(tmp_path / "x")])
+        script("diagrams/cable_towing.py").main(
+            ["--duration", "0", "--output-dir", str(tmp_path / "x")]
+        )
     assert not (tmp_path / "x").exists()
 
 
-def test_benchmark_quick_run_writes_its_table(tmp_path):
+def test_benchmark_quick_run_writes_its_table(tmp_path, script):
     output = tmp_path / "bench_cable"
-    result = load_script("analysis/bench_cable.py").main(["--quick", "--output-dir", str(output)])
+    result = script("analysis/bench_cable.py").main(["--quick", "--output-dir", str(output)])
     for name in ("bench_cable.md", "bench_cable.json", "profile.txt"):
         assert (output / name).stat().st_size > 0, name
     assert json.loads((output / "bench_cable.json").read_text())["dynamics"] == json.loads(

@@ -530,7 +530,8 @@ class AncfCable(LeafSystem):
             state = context.get_discrete_state(self._state_group).value()
         return state[:n].copy(), state[n : 2 * n].copy()
 
-    def _calc_dynamics_cache(self, context, abstract_value) -> None:
+    def _instantaneous_dynamics(self, context) -> _Dynamics:
+        """Solve ``M a = f`` at the context's state and inputs; the end reactions."""
         q, v = self._state_q_v(context)
         self._impose_pinned_ends(context, q, v)
         current = self._current(context)
@@ -540,7 +541,10 @@ class AncfCable(LeafSystem):
         if not np.isfinite(a.sum()):  # NaN or inf anywhere
             self._raise_divergence(context.get_time(), q, v, a)
         end_forces = self._end_forces_from_balance(inertia, force, a, v, current, applied)
-        abstract_value.set_value(_Dynamics(q=q, v=v, a=a, force=force, end_forces=end_forces))
+        return _Dynamics(q=q, v=v, a=a, force=force, end_forces=end_forces)
+
+    def _calc_dynamics_cache(self, context, abstract_value) -> None:
+        abstract_value.set_value(self._instantaneous_dynamics(context))
 
     def _accelerations(self, q: np.ndarray, force: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Solve ``M a = f`` on the free coordinates (a = 0 on the prescribed); return a, M a."""
@@ -570,15 +574,10 @@ class AncfCable(LeafSystem):
 
     # ------------------------------------------------------------------ discrete mode
     def _initialize_discrete(self, context, discrete_state) -> EventStatus:
-        q, v = self._state_q_v(context)
-        self._impose_pinned_ends(context, q, v)
-        current = self._current(context)
-        applied = self._applied_forces(context)
-        force = self.total_force(q, v, current, applied)
-        a, inertia = self._accelerations(q, force)
-        end_forces = self._end_forces_from_balance(inertia, force, a, v, current, applied)
+        """Consistent initial acceleration and end forces from the state and inputs."""
+        dynamics = self._instantaneous_dynamics(context)
         discrete_state.get_mutable_vector(self._state_group).SetFromVector(
-            np.concatenate([q, v, a, end_forces.ravel()])
+            np.concatenate([dynamics.q, dynamics.v, dynamics.a, dynamics.end_forces.ravel()])
         )
         self._stepper.invalidate()
         self._mass_tangents = None
