@@ -265,3 +265,16 @@ def test_catenary_tension_along_the_cable() -> None:
     # The reaction at the pin is the end tension.
     assert np.linalg.norm(solution.end_a_force) == pytest.approx(exact(np.array(0.0)), rel=1e-12)
     assert nodes[0] == pytest.approx(np.linalg.norm(solution.end_a_force), abs=TENSION_TOL)
+
+
+def test_bad_initial_falls_back_to_the_default_start() -> None:
+    model = AncfCableModel(TOW_CABLE, 20, TOW_WATER)
+    held = CableEnd("pinned", position=[0.0, 0.0, 0.0])
+    reference = solve_static(model, held, CableEnd("free"))
+    # Straight up, against the weight and into the current: Newton cannot start there.
+    upward = model.straight_configuration([0.0, 0.0, 0.0], [50.0, 0.0, -193.6])
+    solution = solve_static(model, held, CableEnd("free"), initial=upward)
+    assert solution.continuation_steps > 0  # it went through the current ramp
+    assert np.allclose(
+        model.node_positions(solution.q), model.node_positions(reference.q), atol=1e-6
+    )

@@ -202,7 +202,8 @@ def solve_static(
         Uniform current, world NED (m/s). Default ``model.water.current``.
     initial : ndarray, shape (N,), optional
         Starting coordinates (its fixed coordinates are overwritten); default: the start
-        described in the module docstring. With ``initial`` the current is applied at once.
+        described in the module docstring. With ``initial`` the current is applied at once;
+        if Newton fails from it, the default start and the ramp are used instead.
     tolerance : float
         Convergence when the largest residual on a free coordinate is below
         ``tolerance`` times the load scale (total weight, end loads and drag) (-).
@@ -259,7 +260,29 @@ def solve_static(
             )
         if distance == 0.0 and not (end_a.kind == "clamped" or end_b.kind == "clamped"):
             raise ValueError("pinned end positions must differ [m], both are the same point")
-    ramp_end_forces = False
+
+    def default_start() -> tuple[np.ndarray, float, bool]:
+        """Start shape, where the current ramp starts, and whether end loads ramp too."""
+        if held_a and held_b:
+            start_pos = np.asarray(end_a.position, dtype=float)
+            end_pos = np.asarray(end_b.position, dtype=float)
+            if distance >= length:
+                return model.straight_configuration(start_pos, end_pos), 0.0, False
+            direction, ramp = _start_direction(weight_direction, u_full)
+            return _catenary_guess(model, start_pos, end_pos, direction), ramp, False
+        end_held = end_a if held_a else end_b
+        end_free = end_b if held_a else end_a
+        net = model.wet_weight_per_length * length * np.array([0.0, 0.0, 1.0])
+        if end_free.force is not None:
+            net = net + np.asarray(end_free.force)
+        direction, ramp = _start_direction(net, u_full)
+        clamped = end_held.kind == "clamped"
+        if clamped:
+            # The clamp sets the start direction: ramp the end loads with the current.
+            direction = np.asarray(end_held.tangent) * (1.0 if held_a else -1.0)
+        start = _hanging_guess(model, np.asarray(end_held.position), held_a, direction)
+        return start, ramp, clamped
+
     if initial is not None:
         q = np.array(initial, dtype=float)
         if q.shape != (model.num_coordinates,) or not np.all(np.isfinite(q)):
@@ -267,29 +290,9 @@ def solve_static(
                 f"initial must be a finite vector of {model.num_coordinates} coordinates, "
                 f"got shape {q.shape}"
             )
-        ramp_start = 1.0
+        ramp_start, ramp_end_forces = 1.0, False
     else:
-        ramp_start = 0.0
-        if held_a and held_b:
-            start_pos = np.asarray(end_a.position, dtype=float)
-            end_pos = np.asarray(end_b.position, dtype=float)
-            if distance >= length:
-                q = model.straight_configuration(start_pos, end_pos)
-            else:
-                direction, ramp_start = _start_direction(weight_direction, u_full)
-                q = _catenary_guess(model, start_pos, end_pos, direction)
-        else:
-            end_held = end_a if held_a else end_b
-            end_free = end_b if held_a else end_a
-            net = model.wet_weight_per_length * length * np.array([0.0, 0.0, 1.0])
-            if end_free.force is not None:
-                net = net + np.asarray(end_free.force)
-            direction, ramp_start = _start_direction(net, u_full)
-            if end_held.kind == "clamped":
-                # The clamp sets the start direction: ramp the end loads with the current.
-                direction = np.asarray(end_held.tangent) * (1.0 if held_a else -1.0)
-                ramp_end_forces = True
-            q = _hanging_guess(model, np.asarray(end_held.position), held_a, direction)
+        q, ramp_start, ramp_end_forces = default_start()
     q[fixed] = prescribed[fixed]
 
     free = ~fixed
@@ -297,10 +300,12 @@ def solve_static(
     end_a_index = slice(0, 3)
     end_b_index = slice(6 * n, 6 * n + 3)
 
+    ramping = {"end_forces": ramp_end_forces}
+
     def residual(q_: np.ndarray, lam: float) -> np.ndarray:
         u = lam * u_full
         r = model.static_force(q_, u)
-        scale = lam if ramp_end_forces else 1.0
+        scale = lam if ramping["end_forces"] else 1.0
         r[end_a_index] += scale * _end_loads(model, end_a, u)
         r[end_b_index] += scale * _end_loads(model, end_b, u)
         return r
@@ -383,6 +388,14 @@ def solve_static(
     step_size = 0.25
     q, ok, its, norm = solve(q, lam)
     total_iterations += its
+    if not ok and initial is not None:
+        # The given start failed at full load: fall back to the default start and ramp.
+        q, lam, ramping["end_forces"] = default_start()
+        q[fixed] = prescribed[fixed]
+        if not (u_full.any() or ramping["end_forces"]):
+            lam = 1.0
+        q, ok, its, norm = solve(q, lam)
+        total_iterations += its
     if not ok:
         raise RuntimeError(
             f"static Newton did not converge at the start (current scaled by {lam:.4g}): "
