@@ -28,7 +28,7 @@ import numpy as np
 from pydrake.systems.analysis import ResetIntegratorFromFlags, Simulator
 
 from tow_drake.animation import FISH_COLOR, MeshcatRecorder
-from tow_drake.output import atomic_output_dir
+from tow_drake.output import write_results
 from tow_drake.simulation import run_with_progress
 from tow_drake.towed_system import (
     Scenario,
@@ -223,16 +223,14 @@ def main(argv: list[str] | None = None) -> int:
         scenario.duration = args.duration
         scenario.log_period = min(scenario.log_period, args.duration / 20)
     result = run(scenario)
-    with atomic_output_dir(args.output_dir) as scratch:
-        plot_trajectories(result, scratch / "trajectories.png")
-        plot_forces(result, scratch / "interaction_forces.png")
-        plot_states(result, scratch / "states.png")
-        plot_tension(result, scratch / "tension.png")
-        if not args.no_animation:
-            animate(result, scratch / "animation.html")
-        (scratch / "summary.txt").write_text(summarise(result))
-    sys.stdout.write(summarise(result))
-    sys.stdout.write(f"results in {args.output_dir}/\n")
+    writers = {
+        "trajectories.png": lambda path: plot_trajectories(result, path),
+        "interaction_forces.png": lambda path: plot_forces(result, path),
+        "states.png": lambda path: plot_states(result, path),
+        "tension.png": lambda path: plot_tension(result, path),
+        "animation.html": None if args.no_animation else lambda path: animate(result, path),
+    }
+    write_results(args.output_dir, writers, summarise(result))
     return 0
 
 

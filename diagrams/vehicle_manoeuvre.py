@@ -29,7 +29,7 @@ from pydrake.trajectories import PiecewisePolynomial
 
 from tow_drake import MarineVehicle, VehicleParams, WaterParams, load_params
 from tow_drake.animation import MeshcatRecorder
-from tow_drake.output import atomic_output_dir
+from tow_drake.output import write_results
 from tow_drake.simulation import run_with_progress
 from tow_drake.vehicle import rotation_matrix, trim_straight_run
 
@@ -169,13 +169,11 @@ def main(argv: list[str] | None = None) -> int:
     if args.duration <= 0:
         parser.error(f"--duration must be in (0, inf) s, got {args.duration}")
     result = build_and_run(args)
-    with atomic_output_dir(args.output_dir) as scratch:
-        plot(result, scratch / "manoeuvre.png")
-        if not args.no_animation:
-            animate(result, scratch / "animation.html")
-        (scratch / "summary.txt").write_text(summarise(result))
-    sys.stdout.write(summarise(result))
-    sys.stdout.write(f"results in {args.output_dir}/\n")
+    writers = {
+        "manoeuvre.png": lambda path: plot(result, path),
+        "animation.html": None if args.no_animation else lambda path: animate(result, path),
+    }
+    write_results(args.output_dir, writers, summarise(result))
     return 0
 
 
