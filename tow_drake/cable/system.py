@@ -10,7 +10,8 @@ Symbols (inside the quoted formulas only)
 ==========  ==========================================================================
 q, v, a     generalized coordinates, velocities, accelerations, shape (6 (n + 1),);
             node i holds [r_i (3), r_i' (3)] at q[6 i : 6 i + 6], node 0 at end A
-M           consistent mass matrix (constant, banded), plus any lumped end body
+M           consistent mass matrix (banded; with the normal added mass it depends on the
+            tangents, M(q)), plus any lumped end body
 f(q, v)     generalized force: elastic, internal damping, wet weight, drag
 c           indices of prescribed coordinates (positions of the pinned ends)
 lambda_c    constraint reaction on the cable at a pinned end, ``(M a - f)_c`` (N)
@@ -66,10 +67,18 @@ Drake's ``Linearize`` does not apply (the compiled kernel has no AutoDiffXd path
 Modes
 -----
 ``time_step == 0``: continuous state ``[q, v]`` (second order), for Drake's integrators;
-``M a = f`` is solved with a banded Cholesky factor computed once. ``time_step > 0``:
+``M a = f`` is solved on the free coordinates by a banded LU factor (once if M is
+constant, at every call for M(q)). ``time_step > 0``:
 discrete state ``[q, v, a, force_a (3), force_b (3)]`` advanced by the generalized-alpha
 step of :mod:`tow_drake.cable.discrete`, the end kinematics (and current) sampled at each
-update; the prescribed end moves at the sampled velocity over the step.
+update; the prescribed end moves at the sampled velocity over the step. The Newton
+factorisation and the step's mass matrix are kept on the system object between updates
+(a cache of the iteration, not state: results do not depend on it beyond the Newton
+tolerance), so one AncfCable instance should advance one context at a time.
+
+Measured agreement of the modes (tests/test_cable_dynamics.py): node positions within
+2 mm after a 2 s towing transient (discrete 5 and 20 ms against RK3 at 1e-5), the
+pendulum's energy within 0.02 % of m g L / 2 in both, identical statics.
 """
 
 from __future__ import annotations
