@@ -9,8 +9,8 @@ directory (whole or not at all):
 
 - ``regular_wave.png``, ``jonswap.png``: elevation (m), roll moment (N m) and roll angle
   (deg, both model variants) against time;
-- ``summary.json``: the roll natural period, the response amplitudes and the analytic
-  steady amplitude of the linear model in the regular wave;
+- ``summary.json`` and ``summary.txt``: the roll natural period, the response amplitudes
+  and the analytic steady amplitude of the linear model in the regular wave;
 - ``animation.html``: a Meshcat recording of a box hull rolling on the wave surface
   (self-contained; open it in a browser).
 
@@ -35,7 +35,7 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput
 
 from tow_drake.animation import MeshcatRecorder
-from tow_drake.output import atomic_output_dir
+from tow_drake.output import write_results
 from tow_drake.ship_roll import ShipParams, ShipRoll, linear_state_space, roll_coefficients
 from tow_drake.simulation import run_with_progress
 from tow_drake.waves import IrregularSeaParams, RegularWaveParams, WaveField, WaveLoadSource
@@ -189,24 +189,47 @@ def run(duration: float, output_dir: Path, seed: int, animate: bool = True) -> d
         "duration_s": duration,
     }
 
-    with atomic_output_dir(output_dir) as scratch:
-        plot_sea(
-            regular,
-            "Regular wave, H 5.5 m, 288 m (thesis Table 1), beam sea",
-            scratch / "regular_wave.png",
+    jonswap_title = (
+        f"JONSWAP Hs {jonswap_params.spectrum.significant_height} m, "
+        f"Tp {jonswap_params.spectrum.peak_period} s, beam sea"
+    )
+    writers = {
+        "regular_wave.png": lambda path: plot_sea(
+            regular, "Regular wave, H 5.5 m, 288 m (thesis Table 1), beam sea", path
+        ),
+        "jonswap.png": lambda path: plot_sea(jonswap, jonswap_title, path),
+        "animation.html": (
+            lambda path: write_animation(regular_field, regular, ship, min(duration, 60.0), path)
         )
-        plot_sea(
-            jonswap,
-            f"JONSWAP Hs {jonswap_params.spectrum.significant_height} m, "
-            f"Tp {jonswap_params.spectrum.peak_period} s, beam sea",
-            scratch / "jonswap.png",
-        )
-        if animate:
-            write_animation(
-                regular_field, regular, ship, min(duration, 60.0), scratch / "animation.html"
-            )
-        (scratch / "summary.json").write_text(json.dumps(summary, indent=2), encoding="utf-8")
+        if animate
+        else None,
+        "summary.json": lambda path: path.write_text(
+            json.dumps(summary, indent=2), encoding="utf-8"
+        ),
+    }
+    write_results(output_dir, writers, summary_text(summary))
     return summary
+
+
+def summary_text(summary: dict) -> str:
+    """The summary's key numbers as a few lines of text."""
+    regular = summary["regular_wave"]
+    simulated = regular["simulated_roll_amplitude_last_two_periods_deg"]
+    jonswap = summary["jonswap"]
+    return (
+        f"roll natural period {summary['roll_natural_period_s']:.4f} s "
+        f"(added inertia {summary['added_roll_inertia_kg_m2']:.4g} kg m^2, "
+        f"damping ratio {summary['roll_damping_ratio']})\n"
+        f"regular wave {regular['frequency_rad_s']:.4f} rad/s: moment amplitude "
+        f"{regular['roll_moment_amplitude_N_m']:.4g} N m, steady roll (analytic) "
+        f"{regular['analytic_steady_roll_amplitude_deg']:.3f} deg, simulated last two periods "
+        f"{simulated['linear']:.3f} (linear) / {simulated['nonlinear']:.3f} (nonlinear) deg\n"
+        f"JONSWAP Hs {jonswap['significant_height_m']} m Tp {jonswap['peak_period_s']} s: "
+        f"roll std {jonswap['roll_std_deg']['linear']:.2f} / "
+        f"{jonswap['roll_std_deg']['nonlinear']:.2f} deg, max "
+        f"{jonswap['roll_max_deg']['linear']:.2f} / {jonswap['roll_max_deg']['nonlinear']:.2f} "
+        f"deg (linear / nonlinear), {summary['duration_s']:g} s simulated\n"
+    )
 
 
 def main(argv: list[str] | None = None) -> dict:
@@ -220,9 +243,7 @@ def main(argv: list[str] | None = None) -> dict:
     args = parser.parse_args(argv)
     if not args.duration > 0.0:
         parser.error(f"--duration must be positive (s), got {args.duration}")
-    summary = run(args.duration, args.output_dir, args.seed, animate=not args.no_animation)
-    print(json.dumps(summary, indent=2))
-    return summary
+    return run(args.duration, args.output_dir, args.seed, animate=not args.no_animation)
 
 
 if __name__ == "__main__":

@@ -11,7 +11,13 @@ SCRIPT = "diagrams/ship_roll_waves.py"
 def test_short_run_writes_plots_summary_and_animation(tmp_path, script):
     output = tmp_path / "ship_roll_waves"
     summary = script(SCRIPT).main(["--duration", "15", "--output-dir", str(output)])
-    for name in ("regular_wave.png", "jonswap.png", "summary.json", "animation.html"):
+    for name in (
+        "regular_wave.png",
+        "jonswap.png",
+        "summary.json",
+        "summary.txt",
+        "animation.html",
+    ):
         assert (output / name).stat().st_size > 0, name
     html = (output / "animation.html").read_text(encoding="utf-8")
     assert "<html" in html.lower() and "animation" in html.lower()
