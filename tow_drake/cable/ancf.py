@@ -32,9 +32,11 @@ stretch gradient) keeps large-deflection bending right for an extensible line.
 Quadrature and locking. A curved Hermite element cannot keep ``|r'| = 1`` everywhere:
 its axial strain carries a parasitic component of the highest Legendre degree that grows
 with (curvature * l)^2 and, weighted by EA l^2 / EI (6e5 for 2.5 m elements of the thesis
-cable), stiffens bending (membrane or axial locking; Gerstmayr & Irschik 2008). Measured
+cable), stiffens bending (membrane or axial locking; on this coupling of axial and
+bending deformation in the element see Gerstmayr & Irschik 2008). Measured
 here on the large-deflection cantilever with 2 elements: full 5-point integration of the
-axial term errs by 7.8 %, 3 points by 7.9 %, 2 points by 0.5 %. Two points remove the
+axial term errs by 7.8 %, 3 points by 7.9 %, 2 points by 0.5 % (each with as many
+bending points). Two points remove the
 locking but leave a zero-energy mode (the P2 strain pattern: all nodal gradients scaled
 alike), singular for a pinned straight cable, and under-integrate the geometric stiffness
 ``(T / |r'|) int S'^T P S'`` (errors of 7.5e-5 and 1.0e-3 on the 2nd and 5th string
@@ -65,7 +67,7 @@ compiled loops over elements and Gauss points (numba, no per-call allocation bey
 checked against finite differences of the force in the tests. Float arrays only (no
 AutoDiffXd): linearise with the analytic tangents.
 
-Internal (Kelvin-Voigt) damping: axial force ``N = EA eps + c_a eps_dot`` with
+Internal (Kelvin-Voigt) damping: axial force ``N = EA (A eps) + c_a (A eps_dot)`` with
 ``eps_dot = t . r'_dot`` and ``c_a = 2 zeta_a EA / omega_a``, ``omega_a = (pi / l)
 sqrt(EA / mu)`` (the axial half-wave of one element), so the mode at ``omega_a`` has damping
 ratio ``zeta_a = CableParams.axial_damping_ratio`` and lower modes proportionally less
@@ -112,12 +114,13 @@ Symbols
 ``m_a``                normal added mass per unit length (kg/m)
 ``w``                  wet weight per unit length (N/m)
 ``l``                  element reference length (m)
+``A``, ``beta``         assumed-strain operator on Gauss-point strains, its stabilisation
 ====================  ==================================================================
 
 Banded storage
 --------------
-The mass matrix and the tangents couple coordinates at most two nodes apart in
-coordinate index, so their half bandwidth is 11 (``LOWER_BANDWIDTH``). Symmetric
+The mass matrix and the tangents couple only the coordinates of adjacent nodes (12
+consecutive indices), so their half bandwidth is 11 (``LOWER_BANDWIDTH``). Symmetric
 matrices are returned in LAPACK lower form ``ab[i - j, j] = A[i, j]`` (shape
 ``(12, N)``, for :func:`scipy.linalg.cholesky_banded` with ``lower=True``); general
 matrices in the form of :func:`scipy.linalg.solve_banded` with ``(l, u) = (11, 11)``:
