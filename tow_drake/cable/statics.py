@@ -14,12 +14,22 @@ Method
   both ends, sagging along the distributed load (weight, or the current's drag when the
   cable is neutrally buoyant). One end free: the cable hanging straight from the held end
   along the net weight.
+  A cantilever (clamped end, other end free) starts straight along the clamp.
 - Continuation on the current: the current is ramped ``u(lambda) = lambda u`` from 0 to 1
-  with adaptive steps (halved when Newton fails, doubled when it converges fast), so the
-  cable streams out gradually from the hanging (or catenary) shape.
-- Newton with the analytic banded tangent ``K = -df/dq`` (elastic + drag), solved by
-  :func:`scipy.linalg.solve_banded` with the fixed coordinates eliminated, and a
-  backtracking line search on the residual norm.
+  with adaptive steps (halved when Newton fails, doubled when it converges in at most 6
+  iterations) and a secant predictor, so the cable streams out gradually from the
+  hanging (or catenary) shape; for a cantilever the end loads ramp with it. The hanging
+  start has tension from the weight, so its tangent is regular even at zero current.
+- Newton with the analytic banded tangent ``K = -df/dq`` (elastic + drag on the still
+  cable), solved by :func:`scipy.linalg.solve_banded` with the fixed coordinates
+  eliminated: full steps first (a step is capped at L / 4 in any position), and if that
+  fails, a backtracking line search on the residual norm.
+- A given ``initial`` configuration is tried at full load first; if Newton fails from
+  it, the default start and the ramp are used.
+
+Measured (one core, load ~3): case 2 catenary, 20 elements, 4 Newton iterations, 9 ms;
+case 5 with 40 elements, 61 iterations over 5 ramp steps in 0.27 s without the end body,
+18 iterations in 0.05 s with it.
 
 Limits
 ------
