@@ -15,7 +15,7 @@ from scipy.optimize import fsolve
 
 from tow_drake import HullCoefficients, MarineVehicle, VehicleParams, WaterParams
 from tow_drake.hull import myring_radius
-from tow_drake.vehicle import trim_straight_run
+from tow_drake.vehicle import rotation_matrix, trim_straight_run
 
 INVISCID = dict(
     surge_drag_coefficient=0.0,
@@ -416,3 +416,51 @@ def test_euler_singularity_is_reported():
     vehicle.set_state(context, [0, 0, 10, 0, np.pi / 2, 0], np.zeros(6))
     with pytest.raises(RuntimeError, match=r"Euler-angle singularity"):
         vehicle.EvalTimeDerivatives(context)
+
+
+def test_actuators_follow_commands_within_angle_and_rate_limits(sea_water):
+    # a 1 rad rudder command: the fin slews at the rate limit and stops at the angle limit
+    params = VehicleParams.towing_vehicle()
+    limits = params.actuators
+    builder = DiagramBuilder()
+    vehicle = builder.AddSystem(MarineVehicle(_neutral(params, sea_water), sea_water))
+    source = builder.AddSystem(ConstantVectorSource([3.0e4, 1.0, 0.0]))
+    builder.Connect(source.get_output_port(), vehicle.GetInputPort("actuator_command"))
+    logger = LogVectorOutput(vehicle.GetOutputPort("actuator_state"), builder, 0.05)
+    diagram = builder.Build()
+    simulator = Simulator(diagram)
+    context = simulator.get_mutable_context()
+    vehicle.set_state(
+        vehicle.GetMyMutableContextFromRoot(context), [0, 0, 30, 0, 0, 0], [2, 0, 0, 0, 0, 0]
+    )
+    simulator.AdvanceTo(3.0)
+    log = logger.FindLog(context)
+    t, acts = log.sample_times(), log.data()
+    slewing = t < 0.9 * limits.max_fin_angle / limits.max_fin_rate
+    assert np.allclose(acts[1, slewing], limits.max_fin_rate * t[slewing], atol=1e-6)
+    assert acts[1, -1] == pytest.approx(limits.max_fin_angle, rel=1e-6)
+    # thrust: first-order lag to the 20 kN limit, not to the 30 kN command
+    expected = limits.max_thrust * (1 - np.exp(-t / limits.thrust_time_constant))
+    assert np.allclose(acts[0], expected, rtol=1e-4, atol=1.0)
+
+
+def test_drifts_with_the_current(sea_water):
+    # moving with the water is an equilibrium (no relative flow, no force); released at
+    # rest, the vehicle is carried along, its speed relative to the water falling steadily
+    current = np.array([0.3, 0.4, 0.0])
+    water = WaterParams(current=current.tolist())
+    params = _neutral(VehicleParams.towfish(), water)
+    _, x = _simulate(
+        MarineVehicle(params, water), [0, 0, 30, 0, 0, 0.3], np.zeros(6), 60.0, accuracy=1e-7
+    )
+    relative = np.array(
+        [rotation_matrix(*x[3:6, k]) @ x[6:9, k] - current for k in range(x.shape[1])]
+    )
+    speed = np.linalg.norm(relative, axis=1)
+    assert np.all(np.diff(speed) < 1e-9)
+    assert speed[-1] < 0.25 * speed[0]
+    body_current = rotation_matrix(0, 0, 0.3).T @ current
+    nu0 = np.concatenate([body_current, np.zeros(3)])
+    _, x = _simulate(MarineVehicle(params, water), [0, 0, 30, 0, 0, 0.3], nu0, 30.0, accuracy=1e-9)
+    assert np.allclose(x[6:12, -1], nu0, atol=1e-9)
+    assert np.allclose(x[:2, -1], 30.0 * current[:2], atol=1e-6)
