@@ -362,3 +362,24 @@ def test_bad_options_raise(kwargs, message):
     arguments = {"order": 2, "dt": SAMPLE_PERIOD, **kwargs}
     with pytest.raises(ValueError, match=message):
         sysid.n4sid(u, y, arguments.pop("order"), arguments.pop("dt"), **arguments)
+
+
+def test_bench_script_memory_grows_linearly_with_the_record(tmp_path):
+    """analysis/bench_sysid.py short: peak memory of n4sid doubles, not quadruples."""
+    import importlib.util
+    import json
+    import sys
+    from pathlib import Path
+
+    script = Path(__file__).resolve().parents[1] / "analysis" / "bench_sysid.py"
+    spec = importlib.util.spec_from_file_location("bench_sysid", script)
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module
+    spec.loader.exec_module(module)
+    output = tmp_path / "bench"
+    assert module.main(["--quick", "--no-nfoursid", "--no-sippy", "--output-dir", str(output)]) == 0
+    rows = json.loads((output / "bench_sysid.json").read_text())["rows"]
+    ours = {r["samples"]: r for r in rows if r["implementation"] == "tow_drake n4sid"}
+    assert ours[2000]["peak_memory_mb"] < 3.0 * ours[1000]["peak_memory_mb"]  # linear: 2x
+    for row in ours.values():
+        assert row["fit_percent"] > NOISE_FLOOR_FIT - 1.5

@@ -590,14 +590,19 @@ def compare(
 # ---------------------------------------------------------------------------------------
 
 
-def _triangular_factor(matrix: np.ndarray) -> np.ndarray:
+def _triangular_factor(matrix: np.ndarray, *, accurate: bool = True) -> np.ndarray:
     """Upper-triangular R with R^T R = M^T M (the R of a QR factorisation of M).
 
     Cholesky factorisation of the Gram matrix M^T M (one matrix product: fast, memory of
     M only); when M is too ill-conditioned for that (cond > ~1e6, e.g. a single-sinusoid
-    input, whose Hankel matrix has rank 2), Householder QR of M itself.
+    input, whose Hankel matrix has rank 2), Householder QR of M itself. With
+    ``accurate=False`` the Gram matrix gets a relative jitter of 1e-10 instead (enough for
+    residual norms, as in the ARX order search).
     """
     gram = matrix.T @ matrix
+    if not accurate:
+        gram[np.diag_indices_from(gram)] += 1e-10 * np.trace(gram) / gram.shape[0]
+        return scipy.linalg.cholesky(gram, lower=False, check_finite=False)
     try:
         R = scipy.linalg.cholesky(gram, lower=False, check_finite=False)
     except np.linalg.LinAlgError:
@@ -622,7 +627,7 @@ def _arx_horizon(u: np.ndarray, y: np.ndarray, max_lag: int) -> int:
         columns.append(y[max_lag - lag : N - lag])
         columns.append(u[max_lag - lag : N - lag])
     regressor = np.hstack([*columns, y[max_lag:]])
-    R = _triangular_factor(regressor)
+    R = _triangular_factor(regressor, accurate=False)
     num_regressors = regressor.shape[1] - p
     best_lag, best_aic = 1, np.inf
     for lag in range(1, max_lag + 1):

@@ -1,0 +1,167 @@
+"""Benchmark tow_drake.sysid.n4sid against SIPPY's N4SID (and nfoursid) at order 10.
+
+Same data for every implementation: the LNG carrier's FOH-discretised linear roll model
+driven by a JONSWAP-shaped wave moment (sum of random-phase sinusoids), 2 % output noise,
+0.5 s sampling, 7,200 and 20,000 samples. Reports wall time (best of ``--repeats``, after
+one warm-up call) and the peak memory traced by ``tracemalloc`` during one call, plus the
+validation fit of each model (second half of the record, initial state estimated).
+
+The machine may be shared: the script prints the load average with the table. Wall times
+on a loaded machine are noisy; the best of several repeats is the least noisy estimate.
+
+Usage::
+
+    python analysis/bench_sysid.py [--quick] [--repeats N] [--no-nfoursid]
+        [--output-dir output/bench_sysid/]
+"""
+
+import argparse
+import json
+import os
+import sys
+import time
+import tracemalloc
+from pathlib import Path
+
+# One BLAS thread unless the caller says otherwise: on a shared 2-core machine threaded
+# BLAS calls contend and their times mean little. Must be set before numpy is imported.
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+import numpy as np
+import scipy.signal
+
+from tow_drake import sysid
+from tow_drake.output import atomic_output_dir
+from tow_drake.ship_roll import linear_state_space
+
+SAMPLE_PERIOD = 0.5  # s
+ORDER = 10  # states, the issue's benchmark order
+NOISE_FRACTION = 0.02  # output noise std / output std
+
+
+def make_data(num_samples: int, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
+    """Wave-moment input (N m) and noisy roll (rad), shape (N,) each."""
+    rng = np.random.default_rng(seed)
+    t = np.arange(num_samples) * SAMPLE_PERIOD
+    omega = np.linspace(0.3, 1.2, 300)
+    peak = 0.52
+    sigma = np.where(omega <= peak, 0.07, 0.09)
+    spectrum = np.exp(-1.25 * (peak / omega) ** 4) / omega**5
+    spectrum *= 3.3 ** np.exp(-((omega - peak) ** 2) / (2 * sigma**2 * peak**2))
+    amplitude = 4e8 * np.sqrt(spectrum / spectrum.max())
+    phases = rng.uniform(0, 2 * np.pi, omega.size)
+    u = np.zeros(num_samples)
+    for a, w, phase in zip(amplitude, omega, phases, strict=True):
+        u += a * np.cos(w * t + phase)
+    Ad, Bd, Cd, Dd, _ = scipy.signal.cont2discrete(linear_state_space(), SAMPLE_PERIOD, "foh")
+    y = sysid.simulate(Ad, Bd, Cd, Dd, u[:, np.newaxis])[:, 0]
+    return u, y + NOISE_FRACTION * np.std(y) * rng.standard_normal(num_samples)
+
+
+def run_ours(u, y):
+    return sysid.n4sid(u, y, ORDER, SAMPLE_PERIOD)
+
+
+def run_sippy(u, y):
+    import sippy_unipi
+
+    result = sippy_unipi.system_identification(
+        y, u, "N4SID", SS_fixed_order=ORDER, SS_D_required=True, tsample=SAMPLE_PERIOD
+    )
+    return sysid.StateSpaceModel(result.A, result.B, result.C, result.D, SAMPLE_PERIOD)
+
+
+def run_nfoursid(u, y):
+    import pandas as pd
+    from nfoursid.nfoursid import NFourSID
+
+    frame = pd.DataFrame({"u": u, "y": y})
+    identifier = NFourSID(frame, output_columns=["y"], input_columns=["u"], num_block_rows=20)
+    identifier.subspace_identification()
+    model, _ = identifier.system_identification(rank=ORDER)
+    return sysid.StateSpaceModel(model.a, model.b, model.c, model.d, SAMPLE_PERIOD)
+
+
+def measure(function, u, y, repeats: int) -> dict:
+    """Best wall time of ``repeats`` calls (after a warm-up) and traced peak memory."""
+    model = function(u, y)
+    times = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        function(u, y)
+        times.append(time.perf_counter() - start)
+    tracemalloc.start()
+    function(u, y)
+    _, peak = tracemalloc.get_traced_memory()
+    tracemalloc.stop()
+    half = u.size // 2
+    with np.errstate(all="ignore"):
+        _, fit, _ = sysid.compare(model, u[half:], y[half:])
+    return {
+        "best_time_s": min(times),
+        "median_time_s": float(np.median(times)),
+        "peak_memory_mb": peak / 1e6,
+        "fit_percent": float(fit),
+        "stable": model.is_stable(),
+    }
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description="n4sid vs SIPPY (and nfoursid) benchmark")
+    parser.add_argument("--output-dir", type=Path, default=Path("output/bench_sysid"))
+    parser.add_argument("--quick", action="store_true", help="1,000 and 2,000 samples, 1 repeat")
+    parser.add_argument("--repeats", type=int, default=5)
+    parser.add_argument("--no-nfoursid", action="store_true")
+    parser.add_argument("--no-sippy", action="store_true")
+    args = parser.parse_args(argv)
+    sizes = [1000, 2000] if args.quick else [7200, 20000]
+    repeats = 1 if args.quick else args.repeats
+    implementations = {"tow_drake n4sid": run_ours}
+    if not args.no_sippy:
+        implementations["SIPPY N4SID"] = run_sippy
+    if not args.no_nfoursid:
+        implementations["nfoursid"] = run_nfoursid
+    rows = []
+    for size in sizes:
+        u, y = make_data(size)
+        for name, function in implementations.items():
+            try:
+                result = measure(function, u, y, repeats if name != "nfoursid" else 1)
+            except ImportError as error:
+                print(f"skipping {name}: {error}")
+                continue
+            rows.append({"implementation": name, "samples": size, **result})
+            print(
+                f"{name:16s} N={size:6d}: best {result['best_time_s']:.3f} s, median "
+                f"{result['median_time_s']:.3f} s, peak {result['peak_memory_mb']:.1f} MB, "
+                f"fit {result['fit_percent']:.2f} %, stable {result['stable']}",
+                flush=True,
+            )
+    load = os.getloadavg()
+    lines = [
+        f"order {ORDER}, {SAMPLE_PERIOD} s sampling, 2 % noise; load average "
+        f"{load[0]:.2f} {load[1]:.2f} {load[2]:.2f} on {os.cpu_count()} cores; "
+        f"OPENBLAS_NUM_THREADS={os.environ.get('OPENBLAS_NUM_THREADS')}",
+        "",
+        "| implementation | samples | best time (s) | median time (s) | peak memory (MB) | "
+        "fit (%) | stable |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for row in rows:
+        lines.append(
+            f"| {row['implementation']} | {row['samples']} | {row['best_time_s']:.3f} | "
+            f"{row['median_time_s']:.3f} | {row['peak_memory_mb']:.1f} | "
+            f"{row['fit_percent']:.2f} | {row['stable']} |"
+        )
+    table = "\n".join(lines) + "\n"
+    print(table)
+    with atomic_output_dir(args.output_dir) as folder:
+        (folder / "bench_sysid.md").write_text(table)
+        (folder / "bench_sysid.json").write_text(
+            json.dumps({"load_average": load, "rows": rows}, indent=2)
+        )
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
