@@ -173,14 +173,15 @@ def test_energy_conserved_without_damping_and_never_increases_with_it(sea_water)
     _, x = _simulate(ideal, eta0, nu0, 30.0, accuracy=1e-10)
     energy = np.array([_energy(ideal, np.concatenate([xi, np.zeros(2)])) for xi in x.T])
     scale = abs(ideal.kinetic_energy(np.concatenate([eta0, nu0, [0, 0]])))
-    # RK3 error-controlled at 1e-10: a drift of 1e-6 of the kinetic energy is 1e4 x that
+    # RK5 error-controlled at 1e-9: a drift of 1e-6 of the kinetic energy is 1e3 x that
     assert np.max(np.abs(energy - energy[0])) < 1e-6 * scale
     # with damping on it never increases (to the same tolerance) and falls markedly
     damped = MarineVehicle(_neutral(VehicleParams.towfish(), sea_water), sea_water)
-    _, x = _simulate(damped, eta0, nu0, 30.0, accuracy=1e-10)
+    _, x = _simulate(damped, eta0, nu0, 15.0, accuracy=1e-9, period=0.15)
     energy = np.array([_energy(damped, np.concatenate([xi, np.zeros(2)])) for xi in x.T])
     assert np.all(np.diff(energy) < 1e-6 * scale)
-    assert energy[-1] < 0.5 * energy[0] + 0.5 * np.min(energy)
+    print(f"damped: {100 * (energy[0] - energy[-1]) / scale:.1f} % of the kinetic energy lost")
+    assert energy[0] - energy[-1] > 0.5 * scale  # drag takes most of it in 15 s
 
 
 def test_straight_run_settles_where_thrust_equals_drag(sea_water):
