@@ -97,3 +97,14 @@ def test_thesis_towing_vehicle_inertia_is_kept_although_not_rigid_body():
     assert towing.allow_inertia_triangle_violation
     with pytest.raises(ValueError, match="triangle inequality"):
         VehicleParams(length=8.2, mass=6950.0, inertia=towing.inertia)
+
+
+def test_nested_vehicle_yaml():
+    text = "mass: 400.0\nhull: {crossflow_drag_coefficient: 1.0}\nactuators: {max_fin_angle: 0.3}\n"
+    fish = load_params(VehicleParams, data=text, defaults=VehicleParams.towfish())
+    assert fish.mass == 400.0 and fish.hull.crossflow_drag_coefficient == 1.0
+    assert fish.actuators.max_fin_angle == 0.3 and not fish.actuators.has_propeller
+    with pytest.raises(ValueError, match=r"ActuatorParams.max_fin_angle must be in"):
+        load_params(VehicleParams, data="actuators: {max_fin_angle: 3.0}")
+    with pytest.raises(ValueError, match=r"unknown to the schema"):
+        load_params(VehicleParams, data="hull: {diamter: 0.2}")

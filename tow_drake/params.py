@@ -518,5 +518,12 @@ def load_params(
     # Drake resolves field types at run time, so this module must not use
     # `from __future__ import annotations`. yaml_load_typed assigns fields after
     # construction: build anew so that the checks run.
-    values: dict[str, Any] = {f.name: getattr(loaded, f.name) for f in dataclasses.fields(loaded)}
-    return schema(**values)
+    return _rebuilt(loaded)
+
+
+def _rebuilt(value: Any) -> Any:
+    """A copy of a (nested) dataclass built through its constructor, so it is validated."""
+    if dataclasses.is_dataclass(value) and not isinstance(value, type):
+        fields = {f.name: _rebuilt(getattr(value, f.name)) for f in dataclasses.fields(value)}
+        return type(value)(**fields)
+    return value
