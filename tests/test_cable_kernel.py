@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 import scipy.integrate
 import scipy.linalg
+from pydrake.autodiffutils import ExtractGradient, ExtractValue, InitializeAutoDiff
 
 from tow_drake import CableParams, WaterParams
 from tow_drake.cable import AncfCableModel, CableEnd, banded_to_dense, fixed_coordinate_mask
@@ -274,3 +275,19 @@ def test_cable_end_validation() -> None:
     assert np.allclose(clamp.tangent, [0.6, 0.0, 0.8])
     with pytest.raises(ValueError, match="end_b"):
         fixed_coordinate_mask(3, "pinned", "glued")
+
+
+def test_autodiff_force_matches_float_force_and_tangents(damped_model: AncfCableModel) -> None:
+    """The generic (object-array) path: same values, derivatives equal to K and D."""
+    model = damped_model
+    q, v = _perturbed_state(model)
+    state = InitializeAutoDiff(np.concatenate([q, v])).ravel()
+    force = model.generalized_force(state[: q.size], state[q.size :])
+    assert force.dtype == np.dtype(object)
+    values = ExtractValue(force).ravel()
+    float_force = model.generalized_force(q, v)
+    assert np.allclose(values, float_force, rtol=1e-12, atol=1e-9 * np.max(np.abs(float_force)))
+    gradient = ExtractGradient(force)
+    stiffness, damping = model.tangents(q, v)
+    assert np.allclose(-gradient[:, : q.size], banded_to_dense(stiffness, 11, 11), atol=1e-9)
+    assert np.allclose(-gradient[:, q.size :], banded_to_dense(damping, 11, 11), atol=1e-9)

@@ -64,8 +64,11 @@ raw ``|r'| - 1`` at a point, or of a nodal gradient, carries the parasitic compo
 Implementation: the generalized force, the two tangents and the added-mass matrix are
 compiled loops over elements and Gauss points (numba, no per-call allocation beyond a few
 3-vectors); they are the only implementation of the force physics, so the tangents are
-checked against finite differences of the force in the tests. Float arrays only (no
-AutoDiffXd): linearise with the analytic tangents.
+checked against finite differences of the force in the tests. For object arrays
+(AutoDiffXd, for Drake's ``Linearize``) :meth:`AncfCableModel.generalized_force` runs the
+same code uncompiled (the kernels' ``py_func`` with their helpers rebound), about 0.1 s
+per call for 20 elements and 252 derivatives; its derivatives equal the analytic
+tangents to round-off. The tangents and the mass matrix are float only.
 
 Internal (Kelvin-Voigt) damping: axial force ``N = EA (A eps) + c_a (A eps_dot)`` with
 ``eps_dot = t . r'_dot`` and ``c_a = 2 zeta_a EA / omega_a``, ``omega_a = (pi / l)
@@ -141,6 +144,7 @@ H. M. Irvine (1981), Cable Structures, MIT Press.
 from __future__ import annotations
 
 import math
+import types
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -482,11 +486,12 @@ def _force_kernel(
     ea, c_axial, ei, c_normal, c_tangential = coefficients
     ga, gb, gl = weights_a.size, weights_b.size, weights_l.size
     out[:] = base_force
-    work = np.empty((4, max(3, ga)))
-    a, b, w = np.empty(3), np.empty(3), np.empty(3)
-    t = np.empty((ga, 3))
-    rate_normal = np.empty((ga, 3))
-    norms, assumed, assumed_rate = np.empty(ga), np.empty(ga), np.empty(ga)
+    scalar = out.dtype  # float64 compiled; object (AutoDiffXd) in the generic path
+    work = np.empty((4, max(3, ga)), scalar)
+    a, b, w = np.empty(3, scalar), np.empty(3, scalar), np.empty(3, scalar)
+    t = np.empty((ga, 3), scalar)
+    rate_normal = np.empty((ga, 3), scalar)
+    norms, assumed, assumed_rate = np.empty(ga, scalar), np.empty(ga, scalar), np.empty(ga, scalar)
     for e in range(q.size // 6 - 1):
         base = 6 * e
         # Axial: density -w_h N_h t_h on r', N = EA A eps + c_a A eps_dot.
@@ -715,6 +720,31 @@ def _added_mass_kernel(
                             delta = 1.0 if i == j else 0.0
                             me[3 * k + i, 3 * l + j] += factor * (delta - a[i] * a[j] / norm_sq)
         _add_to_band(out, base, me, True)
+
+
+def _generic_kernels(names: Sequence[str]) -> dict:
+    """Pure-Python twins of compiled kernels, for object arrays (AutoDiffXd).
+
+    Each twin runs the same code object as the compiled function (``py_func``), with its
+    helper names bound to the twins: one formulation, two scalar types.
+    """
+    namespace = dict(globals())
+    for name in names:
+        original = globals()[name].py_func
+        namespace[name] = types.FunctionType(original.__code__, namespace, name)
+    return namespace
+
+
+_GENERIC = _generic_kernels(
+    ("_at_point", "_dot", "_axial_points", "_bending_point", "_drag_point", "_force_kernel")
+)
+
+
+def _is_generic(*arrays: object) -> bool:
+    """True if any argument is an object array (AutoDiffXd or symbolic scalars)."""
+    return any(
+        isinstance(x, np.ndarray) and x.dtype == np.dtype(object) for x in arrays if x is not None
+    )
 
 
 class AncfCableModel:
@@ -988,16 +1018,20 @@ class AncfCableModel:
         Parameters
         ----------
         q, v : ndarray, shape (N,)
-            Coordinates (m, -) and their rates (m/s, 1/s).
+            Coordinates (m, -) and their rates (m/s, 1/s). Float arrays use the compiled
+            kernel; if any of ``q``, ``v``, ``current`` is an object array (AutoDiffXd),
+            the result is an object array computed by the same code uncompiled.
         current : array_like, shape (3,), optional
             Uniform current, world NED (m/s). Default ``water.current``.
         out : ndarray, shape (N,), optional
-            Where to write the result.
+            Where to write the result (float path only).
 
         Returns
         -------
         ndarray, shape (N,)
         """
+        if _is_generic(q, v, current):
+            return self._generic_force(q, v, current)
         if out is None:
             out = np.empty(self.num_coordinates)
         q = self._checked(q, "q")
@@ -1016,6 +1050,34 @@ class AncfCableModel:
         )
         if self.bending_damping:
             out -= self._bending_damping_times(v)
+        return out
+
+    def _generic_force(
+        self, q: np.ndarray, v: np.ndarray, current: np.ndarray | None
+    ) -> np.ndarray:
+        """generalized_force for object arrays (e.g. AutoDiffXd), by the kernel's twin."""
+        q = np.asarray(q, dtype=object)
+        v = np.asarray(v, dtype=object)
+        if q.shape != (self.num_coordinates,) or v.shape != (self.num_coordinates,):
+            raise ValueError(
+                f"q and v must have shape ({self.num_coordinates},) [6 (n + 1)], got "
+                f"{q.shape} and {v.shape}"
+            )
+        u = np.asarray(self.current if current is None else current, dtype=object)
+        out = np.empty(self.num_coordinates, dtype=object)
+        _GENERIC["_force_kernel"](
+            q,
+            v,
+            u,
+            out,
+            self.gravity_force,
+            self._kernel_tables,
+            self._kernel_coefficients,
+            True,
+            self._with_drag,
+        )
+        if self.bending_damping:
+            out = out - (self._bending_damping_scalar @ v.reshape(-1, 3)).ravel()
         return out
 
     def _checked(self, x: np.ndarray, name: str) -> np.ndarray:
