@@ -740,6 +740,16 @@ _GENERIC = _generic_kernels(
 )
 
 
+def _is_float_vector(x: object, size: int) -> bool:
+    """True for a contiguous float64 array of shape (size,): usable by the kernels as is."""
+    return (
+        type(x) is np.ndarray
+        and x.dtype == np.float64
+        and x.shape == (size,)
+        and x.flags.c_contiguous
+    )
+
+
 def _is_generic(*arrays: object) -> bool:
     """True if any argument is an object array (AutoDiffXd or symbolic scalars)."""
     return any(
@@ -1030,14 +1040,23 @@ class AncfCableModel:
         -------
         ndarray, shape (N,)
         """
-        if _is_generic(q, v, current):
-            return self._generic_force(q, v, current)
-        if out is None:
-            out = np.empty(self.num_coordinates)
-        q = self._checked(q, "q")
-        v = self._checked(v, "v")
-        u = self.current if current is None else np.asarray(current, dtype=float)
-        _force_kernel(
+        if _is_float_vector(q, self.num_coordinates) and _is_float_vector(v, self.num_coordinates):
+            kernel, generic = _force_kernel, False  # the hot path: no conversion
+        else:
+            generic = _is_generic(q, v, current)
+            kernel = _GENERIC["_force_kernel"] if generic else _force_kernel
+            scalar = object if generic else float
+            q = self._checked(q, "q", scalar)
+            v = self._checked(v, "v", scalar)
+        if current is None:
+            u = self.current
+        else:
+            generic = generic or _is_generic(current)
+            kernel = _GENERIC["_force_kernel"] if generic else _force_kernel
+            u = np.asarray(current, dtype=object if generic else float)
+        if out is None or generic:
+            out = np.empty(self.num_coordinates, dtype=object if generic else float)
+        kernel(
             q,
             v,
             u,
@@ -1052,36 +1071,8 @@ class AncfCableModel:
             out -= self._bending_damping_times(v)
         return out
 
-    def _generic_force(
-        self, q: np.ndarray, v: np.ndarray, current: np.ndarray | None
-    ) -> np.ndarray:
-        """generalized_force for object arrays (e.g. AutoDiffXd), by the kernel's twin."""
-        q = np.asarray(q, dtype=object)
-        v = np.asarray(v, dtype=object)
-        if q.shape != (self.num_coordinates,) or v.shape != (self.num_coordinates,):
-            raise ValueError(
-                f"q and v must have shape ({self.num_coordinates},) [6 (n + 1)], got "
-                f"{q.shape} and {v.shape}"
-            )
-        u = np.asarray(self.current if current is None else current, dtype=object)
-        out = np.empty(self.num_coordinates, dtype=object)
-        _GENERIC["_force_kernel"](
-            q,
-            v,
-            u,
-            out,
-            self.gravity_force,
-            self._kernel_tables,
-            self._kernel_coefficients,
-            True,
-            self._with_drag,
-        )
-        if self.bending_damping:
-            out = out - (self._bending_damping_scalar @ v.reshape(-1, 3)).ravel()
-        return out
-
-    def _checked(self, x: np.ndarray, name: str) -> np.ndarray:
-        x = np.ascontiguousarray(x, dtype=float)
+    def _checked(self, x: np.ndarray, name: str, scalar: type = float) -> np.ndarray:
+        x = np.ascontiguousarray(x, dtype=scalar)
         if x.shape != (self.num_coordinates,):
             raise ValueError(
                 f"{name} must have shape ({self.num_coordinates},) [6 (n + 1)], got {x.shape}"
