@@ -90,8 +90,11 @@ def test_coefficients_from_thesis_data_and_imo_formula(coefficients):
 
 def test_free_decay_period_matches_formula():
     params = ShipParams(roll_damping_ratio=0.0)
-    c = roll_coefficients(params)
-    analytic_period = 2 * math.pi * math.sqrt(c.total_inertia / c.restoring)
+    added_inertia = roll_coefficients(params).added_inertia  # the model's choice (IMO rule)
+    # the formula 2 pi sqrt((I + J) / (rho g V GM)) with the thesis data
+    rho, gravity, gm, ixx = 1025.0, 9.81, 9.4, 1.395e10
+    volume = 84_901_300.0 / rho
+    analytic_period = 2 * math.pi * math.sqrt((ixx + added_inertia) / (rho * gravity * volume * gm))
     times, angles = simulate_roll(params, "linear", 8.25 * analytic_period, math.radians(5.0))
     crossings = upward_zero_crossings(times, angles)
     measured_period = np.mean(np.diff(crossings))

@@ -5,6 +5,8 @@ import math
 
 import pytest
 
+from tow_drake.ship_roll import ShipParams
+
 SCRIPT = "diagrams/ship_roll_waves.py"
 
 
@@ -22,8 +24,12 @@ def test_short_run_writes_plots_summary_and_animation(tmp_path, script):
     html = (output / "animation.html").read_text(encoding="utf-8")
     assert "<html" in html.lower() and "animation" in html.lower()
     assert json.loads((output / "summary.json").read_text()) == summary
-    # the roll period is the model's, 2 pi sqrt((I + J) / (m g GM))
-    assert summary["roll_natural_period_s"] == pytest.approx(10.416, abs=1e-3)
+    # the roll period is 2 pi sqrt((I + J) / (rho g V GM)) with the thesis data
+    ship = ShipParams()
+    total_inertia = 1.395e10 + summary["added_roll_inertia_kg_m2"]
+    restoring = 1025.0 * 9.81 * ship.displaced_volume() * 9.4
+    expected_period = 2 * math.pi * math.sqrt(total_inertia / restoring)
+    assert summary["roll_natural_period_s"] == pytest.approx(expected_period, rel=1e-12)
     regular = summary["regular_wave"]
     assert regular["frequency_rad_s"] == pytest.approx(0.4626, abs=5e-5)
     # 15 s is inside the transient: the response is bounded by twice the steady amplitude

@@ -565,7 +565,7 @@ def heave_roll_pitch_coefficients(
     water = WaterParams() if water is None else water
     roll = roll_coefficients(params, water)
     rho = require_positive("WaterParams.density", water.density, "kg/m^3")
-    gravity = water.gravity
+    gravity = require_positive("WaterParams.gravity", water.gravity, "m/s^2")
     cwp = params.waterplane_coefficient_value(water)
     waterplane_length = cwp * params.length
     heave_added_mass = rho * math.pi * params.breadth**2 / 8.0 * waterplane_length
