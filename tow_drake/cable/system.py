@@ -93,7 +93,6 @@ from tow_drake._validation import require_in_range, require_non_negative, requir
 from tow_drake.cable.ancf import AncfCableModel, CableEnd, banded_to_dense
 from tow_drake.cable.discrete import (
     BandedFactor,
-    BandedMatrix,
     ImplicitStepper,
     StepDidNotConverge,
 )
@@ -269,9 +268,6 @@ class AncfCable(LeafSystem):
         )
         self._precompute_band_maps()
         self._mass_banded = self._mass_general(straight)  # M at rest, straight
-        self._mass_operator = BandedMatrix(self.num_coordinates, _BANDWIDTH).update(
-            self._mass_banded
-        )
         self._continuous_factor = self._constrained_mass_factor(
             self._mass_banded, BandedFactor(_BANDWIDTH, _BANDWIDTH)
         )
@@ -397,6 +393,16 @@ class AncfCable(LeafSystem):
             if body is not None:
                 self._lumped_masses[self._end_position_indices[end]] = body.total_mass
         self._mass_factor_work = BandedFactor(b, b)
+        # Rows of M a needed for the reactions: the end nodes' positions. Row i holds
+        # A[i, j] = general[b + i - j, j] for j in [i - b, i + b] (clipped to the matrix).
+        self._end_rows = np.concatenate(self._end_position_indices)
+        columns = self._end_rows[:, None] + np.arange(-b, b + 1)[None, :]
+        valid = (columns >= 0) & (columns < size)
+        columns = np.clip(columns, 0, size - 1)
+        band_rows = np.where(valid, b + self._end_rows[:, None] - columns, 0)
+        self._end_row_band = np.where(valid, band_rows * size + columns, 0)
+        self._end_row_columns = columns
+        # Entries outside the matrix read general[0, 0], which is outside the band (zero).
 
     # ------------------------------------------------------------------ helpers
     @property
@@ -556,17 +562,24 @@ class AncfCable(LeafSystem):
         abstract_value.set_value(self._instantaneous_dynamics(context))
 
     def _accelerations(self, q: np.ndarray, force: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Solve ``M a = f`` on the free coordinates (a = 0 on the prescribed); return a, M a."""
+        """Solve ``M a = f`` on the free coordinates (a = 0 on the prescribed).
+
+        Returns a and ``M a`` on the end nodes' position rows (zero elsewhere: only the
+        reactions use it).
+        """
         rhs = force.copy()
         rhs[~self._free_mask] = 0.0
         if self._constant_mass:
-            operator, factor = self._mass_operator, self._continuous_factor
+            mass, factor = self._mass_banded, self._continuous_factor
         else:
             mass = self._mass_general(q)
-            operator = self._mass_operator.update(mass)
             factor = self._constrained_mass_factor(mass)
         a = factor.solve(rhs)
-        return a, operator.multiply(a)
+        inertia = np.zeros(self.num_coordinates)
+        inertia[self._end_rows] = np.einsum(
+            "rk,rk->r", mass.ravel()[self._end_row_band], a[self._end_row_columns]
+        )
+        return a, inertia
 
     def DoCalcTimeDerivatives(self, context, derivatives) -> None:
         if self.time_step > 0.0:
