@@ -323,3 +323,13 @@ def test_jonswap_sea_drives_roll_on_analytic_superposition():
     roll_std = np.std(expected)
     assert math.radians(3.0) < roll_std < math.radians(20.0)  # a realistic beam-sea roll
     assert np.max(np.abs(log.data()[0] - expected)) < 1e-6 * roll_std
+
+
+def test_single_load_rows_equal_the_load_vector():
+    field = WaveField.irregular(IrregularSeaParams(num_components=40, direction=2.0))
+    loads = WaveLoads(field)
+    times = np.linspace(0.0, 100.0, 51)
+    all_loads = loads.loads(times)
+    for index in range(3):
+        np.testing.assert_allclose(loads.load(times, index), all_loads[:, index], rtol=1e-13)
+    assert loads.load(3.0, 1) == pytest.approx(loads.loads(3.0)[1], rel=1e-13)

@@ -35,7 +35,10 @@ that is one component with mu = 0 in its own x and eps = pi/2.
 Wave loads (Froude-Krylov, no diffraction, zero speed; a box-like hull of waterplane length
 L_w = Cwp L and breadth B, draft d)
 -------------------------------------------------------------------------------------------
-Per component (a, omega, k, eps), psi = omega t + eps, kx = k cos(mu), ky = k sin(mu):
+The hull numbers (L, B, d, Cwp, m, GM, KG) come from :class:`tow_drake.ship_roll.ShipParams`,
+the one model import of this module (the loads depend on the hull; the ship models do not
+depend on the waves). Per component (a, omega, k, eps), psi = omega t + eps,
+kx = k cos(mu), ky = k sin(mu):
 
 - roll moment (effective wave slope): M4 = -m g GM r k sin(mu) s_x a sin(psi), the
   hydrostatic moment of the water surface slope -d zeta / d y averaged along the length,
@@ -528,9 +531,23 @@ class WaveLoads:
         argument = np.multiply.outer(t, self.wave_field.frequencies) + self.wave_field.phases
         return np.cos(argument) @ self._cos_weights.T + np.sin(argument) @ self._sin_weights.T
 
+    def load(self, time: ArrayLike, index: int) -> np.ndarray:
+        """One load (row ``index`` of :meth:`loads`: 0 heave, 1 roll, 2 pitch), shape of ``time``.
+
+        Evaluates only that row, and only its non-zero cos / sin part.
+        """
+        t = np.asarray(time, dtype=float)
+        argument = np.multiply.outer(t, self.wave_field.frequencies) + self.wave_field.phases
+        total = np.zeros(t.shape)
+        if np.any(self._cos_weights[index]):
+            total = total + np.cos(argument) @ self._cos_weights[index]
+        if np.any(self._sin_weights[index]):
+            total = total + np.sin(argument) @ self._sin_weights[index]
+        return total
+
     def roll_moment(self, time: ArrayLike) -> np.ndarray:
         """Roll moment (N m) at ``time`` (s), shape of ``time``."""
-        return self.loads(time)[..., 1]
+        return self.load(time, 1)
 
     def elevation(self, time: ArrayLike) -> np.ndarray:
         """Elevation at the ship's centre (m, positive up)."""
@@ -622,7 +639,7 @@ class WaveLoadSource(LeafSystem):
 
     def _make_single_load(self, index: int):
         def calc(context, output: BasicVector) -> None:
-            output.SetAtIndex(0, float(self.wave_loads.loads(context.get_time())[index]))
+            output.SetAtIndex(0, float(self.wave_loads.load(context.get_time(), index)))
 
         return calc
 
