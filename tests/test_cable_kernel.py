@@ -291,3 +291,17 @@ def test_autodiff_force_matches_float_force_and_tangents(damped_model: AncfCable
     stiffness, damping = model.tangents(q, v)
     assert np.allclose(-gradient[:, : q.size], banded_to_dense(stiffness, 11, 11), atol=1e-9)
     assert np.allclose(-gradient[:, q.size :], banded_to_dense(damping, 11, 11), atol=1e-9)
+
+
+def test_potential_energy_is_the_potential_of_the_conservative_forces() -> None:
+    """-dV/dq = elastic force + weight less buoyancy, with V = strain energy + gravity."""
+    model = AncfCableModel(CableParams(length=20.0), 4, WaterParams())
+    q, _ = _perturbed_state(model)
+    numeric = _central_difference(lambda x: np.array([model.potential_energy(x)]), q)[0]
+    conservative = model.elastic_force(q) + model.gravity_force
+    assert np.max(np.abs(-numeric - conservative)) <= 1e-6 * np.max(np.abs(conservative))
+    assert model.potential_energy(q) == pytest.approx(
+        model.elastic_energy(q) + model.gravity_potential(q), rel=1e-12
+    )
+    straight = model.straight_configuration([0.0, 0.0, 0.0], [20.0, 0.0, 0.0])
+    assert model.elastic_energy(straight) == pytest.approx(0.0, abs=1e-12)
