@@ -305,3 +305,29 @@ def test_potential_energy_is_the_potential_of_the_conservative_forces() -> None:
     )
     straight = model.straight_configuration([0.0, 0.0, 0.0], [20.0, 0.0, 0.0])
     assert model.elastic_energy(straight) == pytest.approx(0.0, abs=1e-12)
+
+
+def test_axial_damping_ratio_definition() -> None:
+    """zeta_k = zeta_a omega_k / omega_a for the axial modes, omega_a = (pi / l) sqrt(EA / mu)."""
+    zeta = 0.05
+    params = CableParams(axial_damping_ratio=zeta)
+    model = AncfCableModel(params, 20, WaterParams(density=0.0, gravity=0.0))
+    strain = 1.0e4 / model.axial_stiffness
+    q = model.straight_configuration([0.0, 0.0, 0.0], [params.length * (1 + strain), 0, 0])
+    stiffness, damping = model.tangents(q)
+    axial = np.zeros(model.num_coordinates, dtype=bool)
+    axial[0::3] = True  # x-components of r and r' (the cable lies along x)
+    axial &= ~fixed_coordinate_mask(20, "pinned", "pinned")
+    pick = np.ix_(axial, axial)
+    k = banded_to_dense(stiffness, 11, 11)[pick]
+    c = banded_to_dense(damping, 11, 11)[pick]
+    m = banded_to_dense(model.structural_mass_banded)[pick]
+    omega_squared, shapes = scipy.linalg.eigh(k, m)
+    omega = np.sqrt(omega_squared)
+    ratios = np.einsum("ik,ij,jk->k", shapes, c, shapes) / (2.0 * omega)  # shapes M-normalised
+    omega_element = (
+        np.pi / model.element_length * np.sqrt(model.axial_stiffness / params.mass_per_length)
+    )
+    physical = slice(1, 4)  # skip the stabilised breathing mode (lowest)
+    assert np.allclose(ratios[physical], zeta * omega[physical] / omega_element, rtol=1e-6)
+    assert omega[1] / (2 * np.pi) == pytest.approx(5.80119, rel=1e-4)
