@@ -44,13 +44,20 @@ Choices and sources
   LBP). That gives T_phi = 10.42 s, so I + J = m g GM (T_phi / 2 pi)^2 = 2.152e10 kg m^2,
   J = 7.57e9 kg m^2 = 0.54 Ixx (total radius of gyration 0.36 B, inside the 0.35-0.45 B
   usual for ships). Without J the period would be 8.39 s.
-- Damping: an equivalent linear damping ratio zeta = 0.05 (N1 = 2 zeta sqrt((I+J) m g GM));
-  the nonlinear variant adds N2 chosen so that, by Himeno's (1981) equivalent-linearisation
-  N_eq = N1 + (8 / 3 pi) omega_n phi_a N2, the quadratic part equals the linear part at
-  phi_a = 10 deg (equivalent ratio 0.10 there). Both values are chosen inside the ranges
-  Himeno (1981, "Prediction of ship roll damping - state of the art", Univ. Michigan
-  NAME Report 239) and ITTC 7.5-02-07-04.5 report for large full-form hulls with bilge
-  keels at zero speed; they are not computed by Ikeda's component method.
+- Damping is an ASSUMPTION, not the result of an empirical method: an equivalent linear
+  damping ratio zeta = 0.05 (N1 = 2 zeta sqrt((I+J) m g GM) = 1.298e9 N m s; Ikeda's
+  non-dimensional B44 = N1 sqrt(B / 2g) / (rho V B^2) = 0.0118), and for the nonlinear
+  variant N2 = 1.452e10 N m s^2, chosen so that, by the equivalent linearisation
+  N_eq = N1 + (8 / 3 pi) omega_n phi_a N2 (Himeno 1981, "Prediction of ship roll damping -
+  state of the art", Univ. Michigan NAME Report 239), the quadratic part equals the linear
+  part at phi_a = 10 deg (equivalent ratio 0.10, B44 = 0.024 there). The empirical method
+  one would use, the simplified Ikeda method (Kawahara, Maekawa & Ikeda 2011, the one the
+  IMO second-generation intact stability criteria use), is not applied: this hull's
+  B/d = 4.72 lies outside its range 2.5-4.5, and the thesis gives neither the midship
+  coefficient nor bilge-keel dimensions. Of Ikeda's components, the skin-friction part
+  (Kato's formula) alone is computable from the thesis data and is negligible at full
+  scale (zeta ~ 1e-4 at 10 deg). Set ``roll_damping_ratio`` / ``quadratic_roll_damping``
+  from a decay test or a full Ikeda calculation when one is available.
 - Hull form for heave and pitch: Cb = V / (L B d) = 0.732 from the thesis data;
   Cwp = (1 + 2 Cb) / 3 = 0.821 (Schneekluth & Bertram 1998, U-shaped sections); waterplane
   area Awp = Cwp L B; its second moments I_T = Cwp^2 L B^3 / 12, I_L = Cwp^2 L^3 B / 12
@@ -125,7 +132,8 @@ class ShipParams:
         Added roll inertia J (kg m^2). ``None`` (default): from the IMO roll-period formula
         (see :func:`imo_roll_period`), J = 7.57e9 kg m^2 for the defaults.
     roll_damping_ratio : float
-        Equivalent linear roll damping ratio zeta (-), in [0, 1). Default 0.05.
+        Equivalent linear roll damping ratio zeta (-), in [0, 1). Default 0.05 (an
+        assumption, not an empirical-method result: see the module docstring).
     quadratic_roll_damping : float or None
         N2 of the nonlinear model (N m s^2 / rad^2). ``None`` (default): the value at which
         the quadratic part equals the linear part at a 10 deg amplitude at resonance,
