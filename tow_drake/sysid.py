@@ -569,7 +569,8 @@ def compare(
     Returns
     -------
     y_hat : ndarray, shape like ``y``
-    fit : float or ndarray of shape (p,)  (%), see :func:`fit_percent`
+    fit : float or ndarray of shape (p,)  (%), see :func:`fit_percent`; -inf for an
+        output that diverges (an unstable model)
     x0 : ndarray, shape (n,)  least-squares initial state
     """
     u2, y2 = _as_pair(u, y)
@@ -578,11 +579,19 @@ def compare(
             f"the model has {model.num_inputs} inputs and {model.num_outputs} outputs, "
             f"the data {u2.shape[1]} and {y2.shape[1]}"
         )
-    x0 = _estimate_initial_state(model.A, model.B, model.C, model.D, u2, y2)
-    y_hat = simulate(model.A, model.B, model.C, model.D, u2, x0)
+    with np.errstate(all="ignore"):
+        try:
+            x0 = _estimate_initial_state(model.A, model.B, model.C, model.D, u2, y2)
+        except np.linalg.LinAlgError:  # a diverging (unstable) model: no finite estimate
+            x0 = np.zeros(model.order)
+        y_hat = simulate(model.A, model.B, model.C, model.D, u2, x0)
+    finite = np.all(np.isfinite(y_hat), axis=0)
+    fit = np.full(y2.shape[1], -np.inf)
+    if finite.any():
+        fit[finite] = fit_percent(y2[:, finite], y_hat[:, finite])
     if np.ndim(y) == 1:
-        y_hat = y_hat[:, 0]
-    return y_hat, fit_percent(y, y_hat), x0
+        return y_hat[:, 0], float(fit[0]), x0
+    return y_hat, fit, x0
 
 
 # ---------------------------------------------------------------------------------------
