@@ -21,8 +21,6 @@ Usage::
 Everything is written into the output folder at once (scratch folder, then rename).
 """
 
-from __future__ import annotations
-
 import argparse
 import csv
 import json
@@ -42,12 +40,11 @@ from pydrake.systems.analysis import ResetIntegratorFromFlags, Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput
 
-from tow_drake import sysid
+from tow_drake import sysid, sysid_plots
 from tow_drake.output import atomic_output_dir
 from tow_drake.ship_roll import (
     ShipHeaveRollPitch,
     ShipRoll,
-    heave_roll_pitch_state_space,
     linear_state_space,
     roll_coefficients,
 )
@@ -64,6 +61,7 @@ THESIS_HIGH_ORDER_FIT = 79.5  # %, thesis Table 11
 THESIS_LOW_ORDER_FIT = 50.0  # %, thesis Table 11
 STEADY_STATE_START = 300.0  # s, regular-wave transient decays as exp(-zeta wn t): 1e-4 here
 BOW_QUARTERING = 3.0 * math.pi / 4.0  # rad, wave direction with heave, roll and pitch loads
+PLAIN_SUBSPACE = "n4sid, B and D from the LQ factor"  # the classical PO-MOESP B, D step
 
 
 @dataclass
@@ -209,6 +207,9 @@ def identify_orders(record: Record, orders, *, quick: bool, use_sippy: bool):
             "n4sid": lambda o=order: sysid.n4sid(u_est, y_est, o, SAMPLE_PERIOD),
             "n4sid D=0, unstabilised": lambda o=order: sysid.n4sid(
                 u_est, y_est, o, SAMPLE_PERIOD, feedthrough=False, stabilize=False
+            ),
+            PLAIN_SUBSPACE: lambda o=order: sysid.n4sid(
+                u_est, y_est, o, SAMPLE_PERIOD, bd_estimate="subspace", stabilize=False
             ),
             "ssest": lambda o=order: sysid.ssest(
                 u_est, y_est, o, SAMPLE_PERIOD, max_evaluations=60 if quick else 400
@@ -384,17 +385,11 @@ def plot_validation(record: Record, models: dict, path: Path, window: float = 30
 
 def plot_singular_values(records: list[Record], path: Path) -> None:
     fig, ax = plt.subplots(figsize=(7, 4))
-    for record in records:
-        values = sysid.hankel_singular_values(*record.estimation())
-        ax.semilogy(
-            np.arange(1, values.size + 1), values / values[0], "o-", markersize=3, label=record.name
-        )
-    ax.axvline(2.5, color="tab:red", linestyle="--", label="order 2 (truth)")
-    ax.set_xlabel("index")
-    ax.set_ylabel("singular value / largest")
-    ax.set_title("Subspace (PO-MOESP) singular values for the order choice")
-    ax.legend()
-    ax.grid(alpha=0.3, which="both")
+    sysid_plots.plot_singular_values(
+        {record.name: sysid.hankel_singular_values(*record.estimation()) for record in records},
+        order=2,
+        ax=ax,
+    )
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)
@@ -466,30 +461,46 @@ def persistency_analysis(regular: Record, jonswap: Record, wave_frequency: float
 
 
 def write_persistency(
-    result: dict, fits_regular: list[dict], wave_frequency: float, folder: Path
+    result: dict, fits_regular: list[dict], holds: dict, wave_frequency: float, folder: Path
 ) -> None:
+    """persistency.md: the regular-wave analysis, every sentence built from the numbers."""
     regular, jonswap = result["regular"], result["jonswap"]
-    best = max(fits_regular, key=lambda r: r["fit_validation_percent"])
+    floor = 100.0 * (1.0 - NOISE_FRACTION)
+    ours = [r for r in fits_regular if r["method"] in ("n4sid", "ssest")]
+    low = min(r["fit_validation_percent"] for r in ours)
+    high = max(r["fit_validation_percent"] for r in ours)
+    models = result["steady_state_models"]
+    worst_jonswap = max(r["fit_on_jonswap_validation"] for r in models)
+    off_gain = [r["gain_ratio_at_roll_natural_frequency"] for r in models]
+    on_gain = [r["gain_ratio_at_wave_frequency"] for r in models]
+    determined_on = all(abs(g - 1.0) < 0.05 for g in on_gain)
+    wrong_off = all(abs(g - 1.0) > 0.3 for g in off_gain)
+    zoh = holds["regular wave"]["zoh"]
     lines = [
         "# Regular wave: persistency of excitation",
         "",
-        f"The thesis's regular wave is one sinusoid, omega = {wave_frequency:.4f} rad/s. A "
-        "sinusoid is persistently exciting of order 2 only: its input Hankel matrix with "
-        f"{result['depth']} lags has numerical rank {regular['numerical_rank']} (singular "
-        f"values above 1e-8 of the largest; condition number {regular['condition_number']:.3e}),"
-        f" against rank {jonswap['numerical_rank']} (condition {jonswap['condition_number']:.3e})"
-        " for the JONSWAP input. The data then fix two real numbers of the frequency response "
-        "— gain and phase at omega — and nothing else: any stable model with that gain and "
-        "phase fits the steady-state record equally well.",
+        f"The thesis's regular wave is one sinusoid, omega = {wave_frequency:.4f} rad/s. Its "
+        f"input Hankel matrix with {result['depth']} lags has numerical rank "
+        f"{regular['numerical_rank']} (singular values above 1e-8 of the largest; condition "
+        f"number {regular['condition_number']:.3e}); the JONSWAP input's has rank "
+        f"{jonswap['numerical_rank']} (condition {jonswap['condition_number']:.3e}). "
+        + (
+            "A sinusoid is persistently exciting of order 2 only: in steady state the data "
+            "fix two real numbers of the frequency response, gain and phase at omega."
+            if regular["numerical_rank"] == 2
+            else "Unexpected: the regular-wave input is not of rank 2."
+        ),
         "",
-        f"On the whole regular-wave record (start-up transient included) the best validation "
-        f"fit here is {best['fit_validation_percent']:.1f} % ({best['method']}, order "
-        f"{best['order']}): the noise floor (2 % noise), because the model is linear and "
-        "the start-up transient excites the roll mode once. The thesis's 79.5 % (high order) "
-        "and 50 % (low order) therefore measure the model structure (hold, feedthrough, "
-        "nonlinearity of the CFD ship, record length), not the dynamics: on a single "
-        "sinusoid the fit cannot tell a right model from a wrong one, as the two models "
-        "below show.",
+        f"Fit on the whole regular-wave record (start-up transient included), validation "
+        f"half, n4sid and ssest at every order: {low:.1f} to {high:.1f} % (noise floor "
+        f"{floor:.0f} %). The thesis's {THESIS_HIGH_ORDER_FIT} % (high order) and "
+        f"{THESIS_LOW_ORDER_FIT} % (low order) are not reproduced with this linear truth: "
+        "a linear model driven by one sinusoid is fitted to the noise floor at any order, "
+        "so the fit does not rank models here. Of the causes of the thesis's lower fits, "
+        f"the numbers here support one: a zero-order-hold structure (the exact model "
+        f"discretised by ZOH) fits only {zoh:.1f} % on this record, against "
+        f"{holds['regular wave']['foh']:.1f} % for FOH. Nonlinearity of the CFD ship and "
+        "its short record are not tested here.",
         "",
         f"Two models identified on the steady-state part only (t >= {STEADY_STATE_START:.0f} s):",
         "",
@@ -498,7 +509,7 @@ def write_persistency(
         "dominant period (s) | damping ratio | stable |",
         "|---|---|---|---|---|---|---|---|---|",
     ]
-    for row in result["steady_state_models"]:
+    for row in models:
         lines.append(
             f"| {row['model']} | {row['fit_on_regular_validation']:.1f} | "
             f"{row['fit_on_jonswap_validation']:.1f} | "
@@ -508,14 +519,26 @@ def write_persistency(
             f"{row['dominant_period_s']:.3f} | {row['dominant_damping_ratio']:.4f} | "
             f"{row['stable']} |"
         )
-    lines += [
-        "",
-        "Both match the truth at the wave frequency (gain ratio ~1, phase error ~0) and fit "
-        "the regular-wave validation at the noise floor, yet their responses elsewhere — at "
-        "the roll natural frequency, and so on the JONSWAP validation — differ: the model is "
-        "determined only at the excitation frequency.",
-        "",
-    ]
+    lines.append("")
+    if determined_on and wrong_off:
+        lines.append(
+            "Both match the truth at the wave frequency (gain ratios "
+            + ", ".join(f"{g:.3f}" for g in on_gain)
+            + ") and fit the regular-wave validation, yet their gain at the roll natural "
+            "frequency is "
+            + ", ".join(f"{g:.3f}" for g in off_gain)
+            + f" of the truth's, and on the JONSWAP validation they fit at best "
+            f"{worst_jonswap:.1f} %: the model is determined only at the excitation "
+            "frequency."
+        )
+    else:
+        lines.append(
+            "With these numbers the steady-state models are not clearly wrong off the "
+            "excitation frequency (gain ratios on/off: "
+            + ", ".join(f"{a:.3f}/{b:.3f}" for a, b in zip(on_gain, off_gain, strict=True))
+            + ")."
+        )
+    lines.append("")
     (folder / "persistency.md").write_text("\n".join(lines))
 
 
@@ -549,8 +572,6 @@ def mimo_analysis(duration: float, rng: np.random.Generator, orders, quick: bool
                     "time_s": time.perf_counter() - start,
                 }
             )
-    A, B, C, D = heave_roll_pitch_state_space()
-    del A, B, C, D
     return {"rows": rows, "record": record}
 
 
@@ -578,7 +599,7 @@ def main(argv: list[str] | None = None) -> int:
     args = parse_arguments(argv)
     duration = args.duration or (900.0 if args.quick else 3600.0)
     orders = [2, 4, 8] if args.quick else list(range(2, 13))
-    mimo_orders = [6] if args.quick else [6, 8]
+    mimo_orders = [6] if args.quick else [6, 8, 10]
     rng = np.random.default_rng(args.seed)
     coefficients = roll_coefficients()
     wave = RegularWaveParams()
@@ -673,6 +694,7 @@ def main(argv: list[str] | None = None) -> int:
         write_persistency(
             persistency,
             [r for r in rows if r["record"] == "regular wave"],
+            holds,
             wave_frequency,
             folder,
         )
@@ -737,7 +759,33 @@ def main(argv: list[str] | None = None) -> int:
                 f" %), damping {a['damping_ratio']:.4f} ({a['damping_error_percent']:+.2f} %)"
                 f" -> {'pass' if a['passes'] else 'FAIL'}"
             )
-        lines += ["", "MIMO (elevation, roll moment -> heave, roll, pitch), validation fits:"]
+        lines += ["", "Low-order subspace identification on JONSWAP (validation fit, %):"]
+        low_orders = [o for o in orders if o <= 4]
+        for label in ("n4sid", PLAIN_SUBSPACE, "n4sid D=0, unstabilised", "SIPPY N4SID", "ssest"):
+            fits = [
+                r["fit_validation_percent"]
+                for r in rows
+                if r["record"] == "JONSWAP" and r["method"] == label and r["order"] in low_orders
+            ]
+            if fits:
+                text = ", ".join(f"{f:.1f}" for f in fits)
+                lines.append(f"- {label} at orders {low_orders}: {text}")
+        lines += [
+            "",
+            "A and C come from the same subspace step in every tow_drake row; the rows "
+            "differ in how B, D and the initial state are found. From the LQ factor (the "
+            "classical step, as SIPPY's regression on the state sequence) they are "
+            "ill-determined on this band-limited input, and the low-order models fail; by "
+            "least squares on the simulated output with the initial state estimated "
+            "(tow_drake's default n4sid) the subspace model alone reaches the noise floor, "
+            "and ssest (output-error refinement) keeps it there and repairs a failed start "
+            "(tests/test_sysid.py starts ssest from SIPPY's failed order-2 model).",
+        ]
+        lines += [
+            "",
+            "MIMO (elevation, roll moment -> heave, roll, pitch), validation fits "
+            f"(noise floor {100 * (1 - NOISE_FRACTION):.0f} % per channel):",
+        ]
         for r in mimo["rows"]:
             lines.append(
                 f"- {r['method']} order {r['order']}: heave {r['fit_heave_percent']:.1f} %, "

@@ -1,32 +1,21 @@
 """Runs analysis/roll_identification.py short and checks its results against the truth."""
 
-import importlib.util
 import json
-import sys
-from pathlib import Path
 
 import pytest
+from conftest import load_script
 
 from tow_drake.ship_roll import roll_coefficients
 
-SCRIPT = Path(__file__).resolve().parents[1] / "analysis" / "roll_identification.py"
 PERIOD_TOLERANCE = 0.01  # relative, the issue's bar for the roll natural period
 DAMPING_TOLERANCE = 0.10  # relative, the issue's bar for the damping ratio
-
-
-def load_script():
-    spec = importlib.util.spec_from_file_location("roll_identification", SCRIPT)
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = module  # dataclasses resolve their module by name
-    spec.loader.exec_module(module)
-    return module
 
 
 @pytest.fixture(scope="module")
 def short_run(tmp_path_factory):
     output = tmp_path_factory.mktemp("roll_identification") / "out"
     assert (
-        load_script().main(
+        load_script("analysis/roll_identification.py").main(
             ["--quick", "--duration", "400", "--no-sippy", "--output-dir", str(output)]
         )
         == 0
@@ -81,3 +70,34 @@ def test_regular_wave_is_persistently_exciting_of_order_two_only(short_run):
         # determined at the wave frequency, not elsewhere
         assert row["gain_ratio_at_wave_frequency"] == pytest.approx(1.0, abs=0.05)
         assert row["fit_on_regular_validation"] > 95.0
+
+
+def test_plain_subspace_fails_where_the_output_error_steps_succeed(short_run):
+    """Order 2 on JONSWAP: B, D from the LQ factor fail; B, D, x0 by simulation do not."""
+    rows = json.loads((short_run / "summary.json").read_text())["order_table"]
+    fit = {
+        r["method"]: r["fit_validation_percent"]
+        for r in rows
+        if r["record"] == "JONSWAP" and r["order"] == 2
+    }
+    assert fit["n4sid, B and D from the LQ factor"] < 50.0
+    assert fit["n4sid"] >= 95.0
+    assert fit["ssest"] >= 95.0
+
+
+def test_steady_regular_wave_models_are_wrong_off_the_wave_frequency(short_run):
+    persistency = json.loads((short_run / "summary.json").read_text())["persistency"]
+    for row in persistency["steady_state_models"]:
+        assert row["fit_on_jonswap_validation"] < 50.0
+        assert abs(row["gain_ratio_at_roll_natural_frequency"] - 1.0) > 0.3
+
+
+def test_mimo_roll_channel_is_identified(short_run):
+    """Roll from the roll moment is a rational, order-2 relation: it must fit well."""
+    mimo = json.loads((short_run / "summary.json").read_text())["mimo"]
+    ssest_rows = [r for r in mimo if r["method"] == "ssest"]
+    assert ssest_rows
+    for row in ssest_rows:
+        assert row["fit_roll_percent"] > 85.0
+        assert row["fit_heave_percent"] > 70.0
+        assert row["fit_pitch_percent"] > 70.0

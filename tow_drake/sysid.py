@@ -85,7 +85,6 @@ __all__ = [
     "hankel_singular_values",
     "input_persistency",
     "n4sid",
-    "plot_singular_values",
     "simulate",
     "ssest",
 ]
@@ -278,7 +277,7 @@ def _estimate_initial_state(A, B, C, D, u, y) -> np.ndarray:
 # ---------------------------------------------------------------------------------------
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class StateSpaceModel:
     """A discrete-time LTI model ``x[k+1] = A x[k] + B u[k]``, ``y[k] = C x[k] + D u[k]``.
 
@@ -370,13 +369,12 @@ class StateSpaceModel:
                 f"zeros() of a non-square system ({self.num_outputs} outputs, "
                 f"{self.num_inputs} inputs) needs output= and input= channel indices"
             )
-        n, k = self.order, B.shape[1]
+        n = self.order
         pencil = np.block([[self.A, B], [C, D]])
         mass = np.zeros_like(pencil)
         mass[:n, :n] = np.eye(n)
         values = scipy.linalg.eigvals(pencil, mass)
         finite = values[np.isfinite(values) & (np.abs(values) < 1e10)]
-        del k
         return finite[np.argsort(-np.abs(finite), kind="stable")]
 
     def is_stable(self) -> bool:
@@ -611,7 +609,10 @@ def _triangular_factor(matrix: np.ndarray, *, accurate: bool = True) -> np.ndarr
     gram = matrix.T @ matrix
     if not accurate:
         gram[np.diag_indices_from(gram)] += 1e-10 * np.trace(gram) / gram.shape[0]
-        return scipy.linalg.cholesky(gram, lower=False, check_finite=False)
+        try:
+            return scipy.linalg.cholesky(gram, lower=False, check_finite=False)
+        except np.linalg.LinAlgError:
+            return np.linalg.qr(matrix, mode="r")
     try:
         R = scipy.linalg.cholesky(gram, lower=False, check_finite=False)
     except np.linalg.LinAlgError:
@@ -703,7 +704,8 @@ def hankel_singular_values(
 ) -> np.ndarray:
     """Singular values of the weighted subspace projection, for choosing the order.
 
-    A gap after the n-th value suggests order n (see :func:`plot_singular_values`).
+    A gap after the n-th value suggests order n (see
+    :func:`tow_drake.sysid_plots.plot_singular_values`).
 
     Returns
     -------
@@ -757,12 +759,10 @@ def _choose_horizon(u, y, order: int, horizon: int | None) -> int:
 def _bd_from_lq(A, C, U, order, L11, L31, horizon, m, p, feedthrough: bool):
     """B and D from the LQ factor (PO-MOESP): U2^T T_i(B, D) = U2^T L31 L11^-1."""
     i, n = horizon, order
-    gamma = U[:, :n]  # any basis of the column space works: use the one fitted to A, C
     complement = U[:, n:].T  # (i p - n, i p)
     rhs = scipy.linalg.solve_triangular(L11.T, (complement @ L31).T, lower=False).T
     # rows: for block column k, complement[:, kp:(k+1)p] D + complement[:, (k+1)p:] G_k B
     observability = np.vstack([C @ np.linalg.matrix_power(A, r) for r in range(i)])
-    del gamma
     lhs_blocks, rhs_blocks = [], []
     for k in range(i):
         d_part = complement[:, k * p : (k + 1) * p]
@@ -785,6 +785,7 @@ def n4sid(
     horizon: int | None = None,
     feedthrough: bool = True,
     stabilize: bool = True,
+    bd_estimate: str = "simulation",
 ) -> StateSpaceModel:
     """Identify a discrete state-space model of given order by subspace identification.
 
@@ -802,13 +803,21 @@ def n4sid(
         Weighting of the projection before the SVD: PO-MOESP (identity) or canonical
         variate analysis.
     horizon : int, optional
-        Block-Hankel horizon i (samples); chosen from the data if omitted.
+        Block-Hankel horizon i (samples); chosen from the data if omitted: the AIC-best
+        ARX order, at least 2 n / p and at most 30 (and what the record allows). On
+        long output-error records the AIC keeps improving with the ARX order, so the
+        choice often saturates at the cap of 30.
     feedthrough : bool
         Estimate D (default) or fix D = 0.
     stabilize : bool
         Reflect poles outside the unit circle to 1 / conj(z) before B, D and x0 are fitted
         (as MATLAB's ``Focus='simulation'``; default). If False an unstable A is kept and
         B, D come from the LQ factor (MATLAB's ``Focus='prediction'``).
+    bd_estimate : {"simulation", "subspace"}
+        How B, D (and x0) are found once A and C are known: by least squares on the
+        simulated output (default; the output-error optimum, initial state estimated), or
+        from the LQ factor alone (the classical PO-MOESP step, x0 = 0; used in any case
+        for an unstable or defective A).
 
     Returns
     -------
@@ -845,8 +854,12 @@ def n4sid(
             )
             A = (vectors * eigenvalues) @ np.linalg.inv(vectors)
             A = A.real
-    if np.all(np.abs(np.linalg.eigvals(A)) < 1.0) and (
-        np.linalg.cond(np.linalg.eig(A)[1]) < _MODAL_CONDITION_LIMIT
+    if bd_estimate not in ("simulation", "subspace"):
+        raise ValueError(f"bd_estimate must be 'simulation' or 'subspace', got {bd_estimate!r}")
+    if (
+        bd_estimate == "simulation"
+        and np.all(np.abs(np.linalg.eigvals(A)) < 1.0)
+        and (np.linalg.cond(np.linalg.eig(A)[1]) < _MODAL_CONDITION_LIMIT)
     ):
         B, D, x0 = _least_squares_bdx0(A, C, us, ys, feedthrough)
         how = "simulation least squares"
@@ -855,7 +868,7 @@ def n4sid(
             U = np.linalg.svd(gamma, full_matrices=True)[0]
         B, D = _bd_from_lq(A, C, U, order, L11, L31, i, m, p, feedthrough)
         x0 = np.zeros(order)
-        how = "LQ factor (unstable or defective A)"
+        how = "LQ factor" if bd_estimate == "subspace" else "LQ factor (unstable or defective A)"
     B = B / u_scale[np.newaxis, :]
     C = C * y_scale[:, np.newaxis]
     D = D * y_scale[:, np.newaxis] / u_scale[np.newaxis, :]
@@ -1249,7 +1262,7 @@ def ssest(
 
 
 # ---------------------------------------------------------------------------------------
-# Persistency of excitation and plotting
+# Persistency of excitation
 # ---------------------------------------------------------------------------------------
 
 
@@ -1289,36 +1302,3 @@ def input_persistency(u: np.ndarray, depth: int) -> dict[str, Any]:
         "numerical_rank": int(np.sum(normalised > 1e-8)),
         "condition_number": float(values[0] / max(values[-1], np.finfo(float).tiny)),
     }
-
-
-def plot_singular_values(singular_values: np.ndarray, order: int | None = None, ax=None):
-    """Bar plot of subspace singular values (log scale) for the order choice.
-
-    Parameters
-    ----------
-    singular_values : ndarray, shape (K,)
-        E.g. ``model.singular_values`` or :func:`hankel_singular_values`.
-    order : int, optional
-        Order to mark.
-    ax : matplotlib Axes, optional
-        Axes to draw in; a new figure is made if omitted (matplotlib is imported only then).
-
-    Returns
-    -------
-    matplotlib Axes
-    """
-    if ax is None:
-        import matplotlib.pyplot as plt
-
-        _, ax = plt.subplots(figsize=(6, 3.5))
-    values = np.asarray(singular_values, dtype=float)
-    index = np.arange(1, values.size + 1)
-    ax.semilogy(index, values, "o-", markersize=3)
-    if order is not None:
-        ax.axvline(order + 0.5, color="tab:red", linestyle="--", label=f"order {order}")
-        ax.legend()
-    ax.set_xlabel("index")
-    ax.set_ylabel("singular value")
-    ax.set_title("Subspace singular values")
-    ax.grid(True, which="both", alpha=0.3)
-    return ax
