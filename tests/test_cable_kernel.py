@@ -168,7 +168,9 @@ def test_taut_cable_frequencies() -> None:
     axial_expected = 1 / (2 * length) * np.sqrt(model.axial_stiffness / mu)
     assert axial_expected == pytest.approx(5.80119, abs=1e-5)
     axial = frequencies[np.argmin(np.abs(frequencies - axial_expected))]
-    assert axial == pytest.approx(axial_expected, rel=1e-4)
+    # The assumed strain is linear per element, so the axial modes converge at O(l^2):
+    # -4.3e-5 with 20 elements, -1.0e-5 with 40.
+    assert axial == pytest.approx(axial_expected, rel=5e-5)
 
 
 @pytest.mark.parametrize(

@@ -107,7 +107,8 @@ def test_cantilever_convergence_order() -> None:
     reference = elastica_tip(params.length, ei, ea, load)
     errors = [abs(cantilever(n, load)[1][1] - reference[1]) for n in (2, 4, 8, 16)]
     orders = np.log2(np.array(errors[:-1]) / np.array(errors[1:]))
-    assert np.all(orders > 2.5), orders  # cubic Hermite elements: at least ~3
+    # Cubic Hermite displacements converge at O(l^4) asymptotically; measured 3.2-3.8.
+    assert np.all(orders > 3.0), orders
 
 
 def irvine_catenary(span: float, length: float, w: float, ea: float) -> tuple[float, float]:
@@ -219,15 +220,6 @@ def test_nan_inputs_rejected() -> None:
         )
 
 
-def test_taut_and_slack_inclined_pins_converge_from_the_default_start() -> None:
-    model = AncfCableModel(CableParams(), 20, WaterParams(current=[0.3, 0.5, 0.0]))
-    for far in ([150.0, 40.0, 60.0], [180.0, 0.0, 87.0]):
-        solution = solve_static(
-            model, CableEnd("pinned", position=[0.0, 0.0, 0.0]), CableEnd("pinned", position=far)
-        )
-        assert solution.residual_norm < 1e-6
-
-
 def test_catenary_convergence_order() -> None:
     """Case 7: mid-span sag error against Irvine's catenary as elements double."""
     params = CableParams(bending_stiffness=0.97097)
@@ -236,7 +228,7 @@ def test_catenary_convergence_order() -> None:
     )
     errors = np.array([abs(catenary(params, n)[1] - sag_ref) for n in (5, 10, 20)])
     orders = np.log2(errors[:-1] / errors[1:])
-    assert np.all(orders > 3.0), orders
+    assert np.all(orders > 3.5), orders  # O(l^4) expected; measured 3.97 and 3.89
 
 
 TENSION_TOL = 0.5  # (N) on tensions of 197-407 N along the catenary
@@ -277,4 +269,59 @@ def test_bad_initial_falls_back_to_the_default_start() -> None:
     assert solution.continuation_steps > 0  # it went through the current ramp
     assert np.allclose(
         model.node_positions(solution.q), model.node_positions(reference.q), atol=1e-6
+    )
+
+
+@pytest.mark.parametrize("span", [199.9, 200.0, 200.05, 201.0], ids=lambda s: f"span-{s}m")
+def test_nearly_taut_and_taut_level_pins(span: float) -> None:
+    """Chords at and beyond the cable length (the straight start is singular at span = L):
+    Irvine's elastic catenary, real bending stiffness, 20 elements."""
+    params = CableParams()
+    model = AncfCableModel(params, 20, WaterParams())
+    solution = solve_static(
+        model,
+        CableEnd("pinned", position=[0.0, 0.0, 0.0]),
+        CableEnd("pinned", position=[span, 0, 0]),
+    )
+    h_ref, sag_ref = irvine_catenary(
+        span, params.length, params.wet_weight_per_length(WaterParams()), params.axial_stiffness
+    )
+    sag = model.positions_at(solution.q, [params.length / 2.0])[0, 2]
+    assert abs(sag - sag_ref) < CATENARY_SAG_TOL
+    assert solution.end_a_force[0] == pytest.approx(h_ref, rel=1e-4)  # EI: -3e-5 at 200 m
+
+
+def test_taut_inclined_weightless_cable_is_straight_at_hookes_tension() -> None:
+    params = CableParams()
+    model = AncfCableModel(params, 20, NO_GRAVITY)
+    far = np.array([150.0, 0.0, 133.0])
+    solution = solve_static(
+        model, CableEnd("pinned", position=[0.0, 0.0, 0.0]), CableEnd("pinned", position=far)
+    )
+    tension = model.axial_stiffness * (np.linalg.norm(far) / params.length - 1.0)
+    _, along = model.tension_at_gauss_points(solution.q)
+    assert np.allclose(along, tension, rtol=1e-9)
+    assert np.linalg.norm(solution.end_a_force) == pytest.approx(tension, rel=1e-9)
+    fractions = np.linspace(0.0, 1.0, model.num_nodes)[:, None]
+    assert np.allclose(model.node_positions(solution.q), fractions * far, atol=1e-9)
+
+
+def test_slack_cable_from_a_straight_start_finds_the_catenary() -> None:
+    """A straight start between pins 150 m apart is a compressed, unstable equilibrium;
+    the solver must not return it."""
+    params = CableParams(bending_stiffness=0.97097)
+    model = AncfCableModel(params, 20, WaterParams())
+    straight = model.straight_configuration([0.0, 0.0, 0.0], [150.0, 0.0, 0.0])
+    solution = solve_static(
+        model,
+        CableEnd("pinned", position=[0.0, 0.0, 0.0]),
+        CableEnd("pinned", position=[150.0, 0.0, 0.0]),
+        initial=straight,
+    )
+    h_ref, sag_ref = irvine_catenary(
+        150.0, params.length, params.wet_weight_per_length(WaterParams()), params.axial_stiffness
+    )
+    assert solution.end_a_force[0] == pytest.approx(h_ref, rel=CATENARY_H_RTOL)
+    assert model.positions_at(solution.q, [100.0])[0, 2] == pytest.approx(
+        sag_ref, abs=CATENARY_SAG_TOL
     )

@@ -25,7 +25,13 @@ Method
   eliminated: full steps first (a step is capped at L / 4 in any position), and if that
   fails, a backtracking line search on the residual norm.
 - A given ``initial`` configuration is tried at full load first; if Newton fails from
-  it, the default start and the ramp are used.
+  it, or converges to a compressed shape (a slack cable started straight finds the
+  straight, buckling-unstable equilibrium under 25 % compressive strain), the default
+  start and the ramp are used. An equilibrium under more axial compression than
+  ``_COMPRESSION_FACTOR`` (10) times the applied load scale is never returned.
+- Chords within 0.1 % of the cable length or longer start from the elastic parabola
+  (sag from the compatibility of length and tension), not from the straight line, whose
+  transverse stiffness vanishes at zero tension.
 
 Measured (one core, load ~3): case 2 catenary, 20 elements, 4 Newton iterations, 9 ms;
 case 5 with 40 elements, 61 iterations over 5 ramp steps in 0.27 s without the end body,
@@ -56,6 +62,8 @@ from tow_drake._validation import require_vector
 from tow_drake.cable.ancf import LOWER_BANDWIDTH, AncfCableModel, CableEnd, fixed_coordinate_mask
 
 MAX_STATIC_STRAIN = 0.01  # largest mean strain of a cable held at both ends (-)
+_TAUT_GUESS_SLACK = 1e-3  # chords within this fraction of L start from the elastic parabola
+_COMPRESSION_FACTOR = 10.0  # reject equilibria compressed beyond this many load scales
 _MIN_LINE_SEARCH_STEP = 1.0 / 1024.0  # smallest damped Newton step (-)
 _MIN_CONTINUATION_STEP = 1.0 / 1024.0  # smallest step of the current ramp (-)
 
@@ -153,6 +161,40 @@ def _catenary_guess(
     )
     # Shift so the end positions are exact (the guess is only a starting point).
     q[:, 0] += np.linspace(0.0, 1.0, model.num_nodes)[:, None] * (end - q[-1, 0])
+    return q.ravel()
+
+
+def _taut_guess(
+    model: AncfCableModel, start: np.ndarray, end: np.ndarray, load_direction: np.ndarray
+) -> np.ndarray:
+    """Elastic parabola between two held ends a cable length or more apart.
+
+    The sag ``s`` across the chord (along the part of the unit ``load_direction``
+    normal to it) solves the compatibility of the parabola's length with the stretch of
+    its tension ``H = w_n d^2 / (8 s)``: ``d + 8 s^2 / (3 d) = L (1 + H / EA)``.
+    """
+    chord = end - start
+    span = float(np.linalg.norm(chord))
+    along = chord / span
+    across = load_direction - (load_direction @ along) * along
+    w_normal = abs(model.wet_weight_per_length) * float(np.linalg.norm(across))
+    if w_normal <= 0.0:
+        return model.straight_configuration(start, end)
+    across /= np.linalg.norm(across)
+    length, ea = model.length, model.axial_stiffness
+
+    def mismatch(sag: float) -> float:
+        tension = w_normal * span**2 / (8.0 * sag)
+        return span + 8.0 * sag**2 / (3.0 * span) - length * (1.0 + tension / ea)
+
+    sag = scipy.optimize.brentq(mismatch, 1e-9 * span, span, xtol=1e-12 * span)
+    stretch = 1.0 + w_normal * span**2 / (8.0 * sag * ea)
+    x = np.linspace(0.0, span, model.num_nodes)
+    slope = 4.0 * sag * (span - 2.0 * x) / span**2
+    q = np.empty((model.num_nodes, 2, 3))
+    q[:, 0] = start + x[:, None] * along + (4.0 * sag * x * (span - x) / span**2)[:, None] * across
+    tangent = along + slope[:, None] * across
+    q[:, 1] = stretch * tangent / np.linalg.norm(tangent, axis=1)[:, None]
     return q.ravel()
 
 
@@ -276,9 +318,9 @@ def solve_static(
         if held_a and held_b:
             start_pos = np.asarray(end_a.position, dtype=float)
             end_pos = np.asarray(end_b.position, dtype=float)
-            if distance >= length:
-                return model.straight_configuration(start_pos, end_pos), 0.0, False
             direction, ramp = _start_direction(weight_direction, u_full)
+            if distance >= length * (1.0 - _TAUT_GUESS_SLACK):
+                return _taut_guess(model, start_pos, end_pos, direction), ramp, False
             return _catenary_guess(model, start_pos, end_pos, direction), ramp, False
         end_held = end_a if held_a else end_b
         end_free = end_b if held_a else end_a
@@ -396,8 +438,16 @@ def solve_static(
         ramp_start = 1.0  # nothing to ramp
     lam = ramp_start
     step_size = 0.25
+
+    def compression(q_: np.ndarray) -> float:
+        """Largest axial compression (N), 0 if the cable is in tension everywhere."""
+        return max(0.0, -float(np.min(model.tension_at_gauss_points(q_)[1])))
+
+    compression_limit = _COMPRESSION_FACTOR * force_scale
     q, ok, its, norm = solve(q, lam)
     total_iterations += its
+    if ok and initial is not None and compression(q) > compression_limit:
+        ok = False  # a compressed (buckling-unstable) equilibrium, e.g. a slack straight line
     if not ok and initial is not None:
         # The given start failed at full load: fall back to the default start and ramp.
         q, lam, ramping["end_forces"] = default_start()
@@ -433,6 +483,12 @@ def solve_static(
                     f"static Newton did not converge with the loads scaled by {target:.4g} "
                     f"(from {lam:.4g}): residual {norm:.4g} N"
                 )
+    if compression(q) > compression_limit:
+        raise RuntimeError(
+            f"static Newton converged to an equilibrium under {compression(q):.4g} N of axial "
+            f"compression (more than {_COMPRESSION_FACTOR:g} times the {force_scale:.4g} N of "
+            "applied load): an unstable straight or arched shape; pass another initial shape"
+        )
     r = residual(q, 1.0)
     end_a_force = r[end_a_index].copy() if held_a else np.zeros(3)
     end_b_force = r[end_b_index].copy() if held_b else np.zeros(3)
