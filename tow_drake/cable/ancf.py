@@ -57,7 +57,11 @@ the removed strain pattern, which moves no node (only the interior points, axial
 ``beta = 1e-4`` it lies at 2.4 Hz with 20 elements (4.8 Hz with 40), below the first
 axial mode of the 200 m cable (5.8 Hz); a larger ``beta`` moves it up (7.6 Hz at 1e-3,
 24 Hz at 1e-2 with 20 elements) at the cost of some locking (case-2 sag error 0.09, 0.32,
-0.52 mm; 8-element cantilever 2.2e-4, 2.6e-4, 3.8e-4 from the extensible elastica). Read
+0.52 mm; 8-element cantilever 2.2e-4, 2.6e-4, 3.8e-4 from the extensible elastica). In
+dynamics the weak mode shows at long steps: in the case-4 pendulum (20 elements,
+generalized-alpha with rho_inf = 1, 8 s) the worst energy error at 10 ms steps is 3.3 % at
+beta = 1e-4, 1.4 % at 1e-3, 0.53 % at 1e-2 and 0.22 % with full integration (beta = 1);
+at 5 ms steps all stay within 0.03 % (0.014 % at the default). Read
 the tension from the assumed strain (:meth:`AncfCableModel.tension_at_gauss_points`): the
 raw ``|r'| - 1`` at a point, or of a nodal gradient, carries the parasitic component.
 
