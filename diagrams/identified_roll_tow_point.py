@@ -91,6 +91,12 @@ def build_diagram(model: sysid.StateSpaceModel, seed: int, tow_point_arm, roll_a
     builder.Connect(true_roll.GetOutputPort("state"), true_tow_point.GetInputPort("roll_state"))
     logs = {
         "moment": LogVectorOutput(source.GetOutputPort("roll_moment"), builder, LOG_PERIOD),
+        "moment_sampled": LogVectorOutput(
+            source.GetOutputPort("roll_moment"), builder, SAMPLE_PERIOD
+        ),
+        "true_roll_sampled": LogVectorOutput(
+            true_roll.GetOutputPort("roll_angle"), builder, SAMPLE_PERIOD
+        ),
         "identified_sampled": LogVectorOutput(
             identified.GetOutputPort("y0"), builder, SAMPLE_PERIOD
         ),
@@ -117,7 +123,7 @@ def plot_roll(data: dict, path: Path) -> None:
     ax.step(
         data["t_sampled"],
         np.degrees(data["identified_sampled"][0]),
-        where="post",
+        where="pre",  # Drake's output y[k] holds on (t_k-1, t_k]
         label="identified discrete model (held samples)",
     )
     ax.plot(data["t"], np.degrees(data["identified_smooth"][0]), label="reconstructed (filter)")
@@ -212,9 +218,27 @@ def main(argv: list[str] | None = None) -> int:
     data["t"] = logs["moment"].FindLog(context).sample_times()
     data["t_sampled"] = logs["identified_sampled"].FindLog(context).sample_times()
 
-    settled = data["t"] >= min(60.0, 0.5 * args.duration)  # both start at rest
+    # 1. the discrete LinearSystem in the Diagram vs the model's own simulation, at t_k
+    sampled_moment = data["moment_sampled"][0]
+    own_simulation = model.simulate(sampled_moment)
+    drake_error = float(np.max(np.abs(data["identified_sampled"][0] - own_simulation)))
+    # 2. identified vs true roll at the sample instants, and the filter's lag
+    settled_k = data["t_sampled"] >= min(60.0, 0.5 * args.duration)  # both start at rest
+    true_sampled = data["true_roll_sampled"][0, settled_k]
+    sample_error = data["identified_sampled"][0, settled_k] - true_sampled
+    settled = data["t"] >= min(60.0, 0.5 * args.duration)
     true_roll = data["true_roll"][0, settled]
     roll_error = data["identified_smooth"][0, settled] - true_roll
+    shifts = np.arange(0, 11)  # log periods
+    lag_errors = [
+        np.sqrt(
+            np.mean(
+                (data["identified_smooth"][0, settled][k:] - true_roll[: true_roll.size - k]) ** 2
+            )
+        )
+        for k in shifts
+    ]
+    filter_lag = float(shifts[int(np.argmin(lag_errors))] * LOG_PERIOD)
     radius = np.hypot(data["tow_point"][1] - axis_point[1], data["tow_point"][2] - axis_point[2])
     summary = {
         "identified_order": model.order,
@@ -222,8 +246,14 @@ def main(argv: list[str] | None = None) -> int:
         "identified_damping_ratio": damping,
         "true_period_s": roll_coefficients().natural_period,
         "true_damping_ratio": roll_coefficients().damping_ratio,
+        "drake_vs_model_simulation_max_error_rad": drake_error,
         "roll_rms_true_deg": float(np.degrees(np.sqrt(np.mean(true_roll**2)))),
-        "roll_rms_error_deg": float(np.degrees(np.sqrt(np.mean(roll_error**2)))),
+        "roll_rms_error_at_samples_deg": float(np.degrees(np.sqrt(np.mean(sample_error**2)))),
+        "roll_rms_error_filtered_deg": float(np.degrees(np.sqrt(np.mean(roll_error**2)))),
+        "filter_lag_s": filter_lag,
+        # the filter's group delay 2 zeta / omega_f; the discrete output, which uses x[k+1]
+        # on (t_k, t_k+1], leads the sampled truth by up to one sample and offsets it
+        "filter_group_delay_s": float(2.0 * 2**-0.5 / (np.pi / SAMPLE_PERIOD)),
         "tow_point_lever_radius_m": [float(radius.min()), float(radius.max())],
         "tow_point_max_lateral_speed_m_s": float(np.max(np.abs(data["tow_point"][4]))),
         "wall_time_s": time.perf_counter() - started,

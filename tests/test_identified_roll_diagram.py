@@ -1,18 +1,15 @@
 """TowPoint kinematics, the reconstruction filter, and diagrams/identified_roll_tow_point.py."""
 
-import importlib.util
 import json
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import load_script
 from pydrake.autodiffutils import AutoDiffXd, ExtractGradient, InitializeAutoDiff
 
 from tow_drake.ship_roll import roll_coefficients
 from tow_drake.tow_point import TowPoint, TowPoint_, hold_reconstruction_filter
 
-SCRIPT = Path(__file__).resolve().parents[1] / "diagrams" / "identified_roll_tow_point.py"
 LEVER_ARM = (-138.0, 0.0, -15.0)  # m, body axes: stern, 15 m above the roll axis
 AXIS_POINT = (0.0, 0.0, -3.0)  # m, world NED
 POSITION_TOLERANCE = 1e-12  # m
@@ -68,10 +65,7 @@ def test_bad_lever_arm_raises():
 
 @pytest.fixture(scope="module")
 def short_run(tmp_path_factory):
-    spec = importlib.util.spec_from_file_location("identified_roll_tow_point", SCRIPT)
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = module
-    spec.loader.exec_module(module)
+    module = load_script("diagrams/identified_roll_tow_point.py")
     output = tmp_path_factory.mktemp("diagram") / "out"
     arguments = [
         "--duration",
@@ -95,7 +89,11 @@ def test_identified_model_drives_the_tow_point_like_the_true_model(short_run):
     summary = json.loads((short_run / "summary.json").read_text())
     truth = roll_coefficients()
     assert summary["identified_period_s"] == pytest.approx(truth.natural_period, rel=0.01)
-    assert summary["roll_rms_error_deg"] < 0.1 * summary["roll_rms_true_deg"]
+    assert summary["drake_vs_model_simulation_max_error_rad"] < 1e-9
+    assert summary["roll_rms_error_at_samples_deg"] < 0.01 * summary["roll_rms_true_deg"]
+    # filter delay (0.23 s) and the discrete output's lead on (t_k, t_k+1] nearly cancel
+    assert summary["filter_lag_s"] <= 0.1
+    assert summary["roll_rms_error_filtered_deg"] < 0.05 * summary["roll_rms_true_deg"]
     radius_min, radius_max = summary["tow_point_lever_radius_m"]
     assert radius_min == pytest.approx(15.0, abs=1e-9)  # m, on its circle about the axis
     assert radius_max == pytest.approx(15.0, abs=1e-9)

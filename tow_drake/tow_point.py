@@ -113,10 +113,9 @@ def hold_reconstruction_filter(
     hanging from the tow point needs continuous position and velocity. The default
     cut-off omega_f = pi / sample_period (half the sampling frequency; Butterworth,
     zeta = 1 / sqrt(2)) passes the roll band (0.6 rad/s) and delays it by about
-    2 zeta / omega_f (0.23 s at 0.5 s sampling) on top of the hold's half sample; it
-    attenuates the hold's steps (at 2 pi / sample_period) only four-fold, so the rate
-    keeps a visible ripple at the sampling frequency. Halve ``cutoff`` for a smoother
-    rate at twice the delay.
+    2 zeta / omega_f (0.23 s at 0.5 s sampling); it attenuates the steps at the update
+    times (2 pi / sample_period) only four-fold, so the rate keeps a visible ripple at the
+    sampling frequency. Halve ``cutoff`` for a smoother rate at twice the delay.
 
     Parameters
     ----------
