@@ -272,7 +272,8 @@ def solve_static(
         Both ends free, NaN inputs, or both ends held farther apart than
         ``L (1 + MAX_STATIC_STRAIN)``.
     RuntimeError
-        Newton fails even at the smallest continuation step.
+        Newton fails even at the smallest continuation step, or finds only an
+        equilibrium under axial compression (an unstable straight or arched shape).
 
     Notes
     -----
