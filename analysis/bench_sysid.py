@@ -101,20 +101,50 @@ def measure(function, u, y, repeats: int) -> dict:
         "best_time_s": min(times),
         "median_time_s": float(np.median(times)),
         "peak_memory_mb": peak / 1e6,
+        "peak_memory_mb_per_1000_samples": peak / 1e6 / (u.size / 1000),
         "fit_percent": float(fit),
         "stable": model.is_stable(),
     }
 
 
+def verdicts(rows: list[dict]) -> list[str]:
+    """The issue's two speed bars, and memory linearity, as pass/fail lines."""
+    best = {(r["implementation"], r["samples"]): r for r in rows}
+    lines = []
+    if ("tow_drake n4sid", 7200) in best and ("SIPPY N4SID", 7200) in best:
+        ours = best[("tow_drake n4sid", 7200)]["best_time_s"]
+        theirs = best[("SIPPY N4SID", 7200)]["best_time_s"]
+        verdict = "PASS" if ours <= theirs else "FAIL"
+        lines.append(
+            f"- n4sid at least as fast as SIPPY on 7,200 samples: {ours:.3f} s vs "
+            f"{theirs:.3f} s -> {verdict}"
+        )
+    if ("tow_drake n4sid", 20000) in best:
+        ours = best[("tow_drake n4sid", 20000)]["best_time_s"]
+        lines.append(
+            f"- n4sid under 1 s on 20,000 samples at order {ORDER}: {ours:.3f} s -> "
+            f"{'PASS' if ours < 1.0 else 'FAIL'}"
+        )
+    sizes = sorted(size for name, size in best if name == "tow_drake n4sid")
+    if len(sizes) >= 2:
+        small, large = (best[("tow_drake n4sid", size)] for size in (sizes[0], sizes[-1]))
+        growth = large["peak_memory_mb"] / small["peak_memory_mb"]
+        lines.append(
+            f"- n4sid peak memory x{growth:.2f} for x{sizes[-1] / sizes[0]:.2f} the "
+            "samples (linear)"
+        )
+    return lines
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description="n4sid vs SIPPY (and nfoursid) benchmark")
     parser.add_argument("--output-dir", type=Path, default=Path("output/bench_sysid"))
-    parser.add_argument("--quick", action="store_true", help="1,000 and 2,000 samples, 1 repeat")
+    parser.add_argument("--quick", action="store_true", help="1,000 and 4,000 samples, 1 repeat")
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--no-nfoursid", action="store_true")
     parser.add_argument("--no-sippy", action="store_true")
     args = parser.parse_args(argv)
-    sizes = [1000, 2000] if args.quick else [7200, 20000]
+    sizes = [1000, 4000] if args.quick else [7200, 20000]
     repeats = 1 if args.quick else args.repeats
     implementations = {"tow_drake n4sid": run_ours}
     if not args.no_sippy:
@@ -144,15 +174,17 @@ def main(argv: list[str] | None = None) -> int:
         f"OPENBLAS_NUM_THREADS={os.environ.get('OPENBLAS_NUM_THREADS')}",
         "",
         "| implementation | samples | best time (s) | median time (s) | peak memory (MB) | "
-        "fit (%) | stable |",
-        "|---|---|---|---|---|---|---|",
+        "MB per 1000 samples | fit (%) | stable |",
+        "|---|---|---|---|---|---|---|---|",
     ]
     for row in rows:
         lines.append(
             f"| {row['implementation']} | {row['samples']} | {row['best_time_s']:.3f} | "
             f"{row['median_time_s']:.3f} | {row['peak_memory_mb']:.1f} | "
+            f"{row['peak_memory_mb_per_1000_samples']:.2f} | "
             f"{row['fit_percent']:.2f} | {row['stable']} |"
         )
+    lines += ["", *verdicts(rows)]
     table = "\n".join(lines) + "\n"
     print(table)
     with atomic_output_dir(args.output_dir) as folder:

@@ -1,5 +1,7 @@
 """Tests of tow_drake.sysid against exact discretisations, python-control, Drake and SIPPY."""
 
+import json
+
 import control
 import numpy as np
 import pytest
@@ -151,15 +153,39 @@ def test_n4sid_recovers_exact_mimo_model():
     assert np.all(fit > 99.9999)
 
 
-def test_n4sid_reaches_noise_floor_on_broadband_data(broadband_record):
+@pytest.mark.parametrize("weighting", ["moesp", "cva"])
+def test_n4sid_reaches_noise_floor_on_broadband_data(broadband_record, weighting):
     u, _, y = broadband_record
     half = u.size // 2
-    model = sysid.n4sid(u[:half], y[:half], 2, SAMPLE_PERIOD)
+    model = sysid.n4sid(u[:half], y[:half], 2, SAMPLE_PERIOD, weighting=weighting)
     _, fit, _ = sysid.compare(model, u[half:], y[half:])
     assert fit > NOISE_FLOOR_FIT - 0.5
     period, damping = model.dominant_mode()
     assert period == pytest.approx(2 * np.pi / ROLL_NATURAL_FREQUENCY, rel=0.01)
     assert damping == pytest.approx(ROLL_DAMPING_RATIO, rel=0.10)
+
+
+def test_n4sid_reaches_noise_floor_per_channel_on_noisy_mimo_data():
+    rng = np.random.default_rng(13)
+    A, B, C, D = random_mimo(rng)
+    u = rng.standard_normal((4000, 2))
+    y = noisy(sysid.simulate(A, B, C, D, u), rng)
+    model = sysid.n4sid(u[:2000], y[:2000], 4, 1.0)
+    _, fit, _ = sysid.compare(model, u[2000:], y[2000:])
+    _, truth_fit, _ = sysid.compare(sysid.StateSpaceModel(A, B, C, D, 1.0), u[2000:], y[2000:])
+    assert fit.shape == (3,)
+    assert np.all(fit > truth_fit - 0.5)  # the noise floor of each channel
+
+
+def test_singular_values_show_the_order_gap():
+    """Exact order-4 data: four values well above zero, then a drop to rounding level."""
+    rng = np.random.default_rng(3)
+    A, B, C, D = random_mimo(rng)
+    u = rng.standard_normal((3000, 2))
+    values = sysid.hankel_singular_values(u, sysid.simulate(A, B, C, D, u))
+    ratio = values / values[0]
+    assert ratio[3] > 1e-3
+    assert ratio[4] < 1e-10
 
 
 def test_n4sid_agrees_with_sippy_on_broadband_data(broadband_record):
@@ -200,6 +226,21 @@ def test_ssest_low_order_on_wave_input_from_a_failed_subspace_start(wave_record)
     assert start_fit < 80.0
     assert fit >= 95.0
     assert model.is_stable()
+    period, damping = model.dominant_mode()
+    assert period == pytest.approx(2 * np.pi / ROLL_NATURAL_FREQUENCY, rel=0.01)
+    assert damping == pytest.approx(ROLL_DAMPING_RATIO, rel=0.10)
+
+
+def test_ssest_repairs_the_classical_subspace_estimate(wave_record):
+    """B, D from the LQ factor are ill-determined on band-limited input; ssest fixes them."""
+    u, _, y = wave_record
+    half = u.size // 2
+    plain = sysid.n4sid(u[:half], y[:half], 2, SAMPLE_PERIOD, bd_estimate="subspace")
+    _, plain_fit, _ = sysid.compare(plain, u[half:], y[half:])
+    model = sysid.ssest(u[:half], y[:half], 2, SAMPLE_PERIOD, initial_model=plain)
+    _, fit, _ = sysid.compare(model, u[half:], y[half:])
+    assert plain_fit < 50.0
+    assert fit >= 95.0
     period, damping = model.dominant_mode()
     assert period == pytest.approx(2 * np.pi / ROLL_NATURAL_FREQUENCY, rel=0.01)
     assert damping == pytest.approx(ROLL_DAMPING_RATIO, rel=0.10)
@@ -365,21 +406,14 @@ def test_bad_options_raise(kwargs, message):
 
 
 def test_bench_script_memory_grows_linearly_with_the_record(tmp_path):
-    """analysis/bench_sysid.py short: peak memory of n4sid doubles, not quadruples."""
-    import importlib.util
-    import json
-    import sys
-    from pathlib import Path
+    """analysis/bench_sysid.py short: 4x the samples costs ~4x the memory (quadratic: 16x)."""
+    from conftest import load_script
 
-    script = Path(__file__).resolve().parents[1] / "analysis" / "bench_sysid.py"
-    spec = importlib.util.spec_from_file_location("bench_sysid", script)
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = module
-    spec.loader.exec_module(module)
+    module = load_script("analysis/bench_sysid.py")
     output = tmp_path / "bench"
     assert module.main(["--quick", "--no-nfoursid", "--no-sippy", "--output-dir", str(output)]) == 0
     rows = json.loads((output / "bench_sysid.json").read_text())["rows"]
     ours = {r["samples"]: r for r in rows if r["implementation"] == "tow_drake n4sid"}
-    assert ours[2000]["peak_memory_mb"] < 3.0 * ours[1000]["peak_memory_mb"]  # linear: 2x
+    assert ours[4000]["peak_memory_mb"] < 6.0 * ours[1000]["peak_memory_mb"]
     for row in ours.values():
         assert row["fit_percent"] > NOISE_FLOOR_FIT - 1.5
