@@ -5,6 +5,7 @@ controllers), then assembly and analysis (diagrams, statics, linearisation, syst
 identification), then presentation (plots, animation, scripts).
 """
 
+from tow_drake import sysid  # noqa: F401  (tow_drake.sysid.n4sid after import tow_drake)
 from tow_drake.autopilot import AutopilotGains, PdAutopilot
 from tow_drake.cable import AncfCable
 from tow_drake.params import (
