@@ -36,9 +36,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 import scipy.signal
-from pydrake.systems.analysis import ResetIntegratorFromFlags, Simulator
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import LogVectorOutput
 
 from tow_drake import sysid, sysid_plots
 from tow_drake.output import atomic_output_dir
@@ -91,15 +89,9 @@ def simulate_roll(field: WaveField, duration: float, *, variant: str = "linear")
     source = builder.AddSystem(WaveLoadSource(field))
     roll = builder.AddSystem(ShipRoll(variant=variant))
     builder.Connect(source.GetOutputPort("roll_moment"), roll.GetInputPort("roll_moment"))
-    moment_log = LogVectorOutput(source.GetOutputPort("roll_moment"), builder, SAMPLE_PERIOD)
-    roll_log = LogVectorOutput(roll.GetOutputPort("roll_angle"), builder, SAMPLE_PERIOD)
-    simulator = Simulator(builder.Build())
-    ResetIntegratorFromFlags(simulator, "runge_kutta5", SAMPLE_PERIOD)
-    simulator.get_mutable_integrator().set_target_accuracy(1e-8)
-    simulator.AdvanceTo(duration)
-    context = simulator.get_context()
-    times = moment_log.FindLog(context).sample_times()
-    return times, moment_log.FindLog(context).data()[0], roll_log.FindLog(context).data()[0]
+    ports = {"u": source.GetOutputPort("roll_moment"), "y": roll.GetOutputPort("roll_angle")}
+    times, signals = sysid.sample_diagram(builder, ports, duration, SAMPLE_PERIOD)
+    return times, signals["u"][:, 0], signals["y"][:, 0]
 
 
 def simulate_heave_roll_pitch(field: WaveField, duration: float):
@@ -108,19 +100,14 @@ def simulate_heave_roll_pitch(field: WaveField, duration: float):
     source = builder.AddSystem(WaveLoadSource(field))
     ship = builder.AddSystem(ShipHeaveRollPitch())
     builder.Connect(source.GetOutputPort("wave_loads"), ship.GetInputPort("wave_loads"))
-    elevation_log = LogVectorOutput(source.GetOutputPort("elevation"), builder, SAMPLE_PERIOD)
-    moment_log = LogVectorOutput(source.GetOutputPort("roll_moment"), builder, SAMPLE_PERIOD)
-    motion_log = LogVectorOutput(ship.GetOutputPort("motion"), builder, SAMPLE_PERIOD)
-    simulator = Simulator(builder.Build())
-    ResetIntegratorFromFlags(simulator, "runge_kutta5", SAMPLE_PERIOD)
-    simulator.get_mutable_integrator().set_target_accuracy(1e-8)
-    simulator.AdvanceTo(duration)
-    context = simulator.get_context()
-    times = motion_log.FindLog(context).sample_times()
-    inputs = np.column_stack(
-        [elevation_log.FindLog(context).data()[0], moment_log.FindLog(context).data()[0]]
-    )
-    return times, inputs, motion_log.FindLog(context).data().T
+    ports = {
+        "elevation": source.GetOutputPort("elevation"),
+        "moment": source.GetOutputPort("roll_moment"),
+        "motion": ship.GetOutputPort("motion"),
+    }
+    times, signals = sysid.sample_diagram(builder, ports, duration, SAMPLE_PERIOD)
+    inputs = np.column_stack([signals["elevation"][:, 0], signals["moment"][:, 0]])
+    return times, inputs, signals["motion"]
 
 
 def add_noise(y: np.ndarray, rng: np.random.Generator) -> np.ndarray:

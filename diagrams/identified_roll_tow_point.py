@@ -28,7 +28,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
-from pydrake.systems.analysis import ResetIntegratorFromFlags, Simulator
+from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput
 
@@ -53,15 +53,9 @@ def identify(duration: float, order: int, seed: int) -> sysid.StateSpaceModel:
     )
     roll = builder.AddSystem(ShipRoll())
     builder.Connect(source.GetOutputPort("roll_moment"), roll.GetInputPort("roll_moment"))
-    moment_log = LogVectorOutput(source.GetOutputPort("roll_moment"), builder, SAMPLE_PERIOD)
-    roll_log = LogVectorOutput(roll.GetOutputPort("roll_angle"), builder, SAMPLE_PERIOD)
-    simulator = Simulator(builder.Build())
-    ResetIntegratorFromFlags(simulator, "runge_kutta5", SAMPLE_PERIOD)
-    simulator.get_mutable_integrator().set_target_accuracy(1e-8)
-    simulator.AdvanceTo(duration)
-    context = simulator.get_context()
-    u = moment_log.FindLog(context).data()[0]
-    y = roll_log.FindLog(context).data()[0]
+    ports = {"u": source.GetOutputPort("roll_moment"), "y": roll.GetOutputPort("roll_angle")}
+    _, signals = sysid.sample_diagram(builder, ports, duration, SAMPLE_PERIOD)
+    u, y = signals["u"][:, 0], signals["y"][:, 0]
     rng = np.random.default_rng(seed)
     y_noisy = y + NOISE_FRACTION * np.std(y) * rng.standard_normal(y.size)
     return sysid.ssest(u, y_noisy, order, SAMPLE_PERIOD)

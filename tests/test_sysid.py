@@ -417,3 +417,18 @@ def test_bench_script_memory_grows_linearly_with_the_record(tmp_path):
     assert ours[4000]["peak_memory_mb"] < 6.0 * ours[1000]["peak_memory_mb"]
     for row in ours.values():
         assert row["fit_percent"] > NOISE_FLOOR_FIT - 1.5
+
+
+def test_sample_diagram_records_ports_at_the_sample_times():
+    """A continuous integrator of cos(t) sampled at 0.5 s equals sin(t_k)."""
+    from pydrake.systems.primitives import Integrator, Sine
+
+    builder = DiagramBuilder()
+    source = builder.AddSystem(Sine(1.0, 1.0, np.pi / 2, 1))  # cos(t)
+    integrator = builder.AddSystem(Integrator(1))
+    builder.Connect(source.get_output_port(0), integrator.get_input_port())
+    times, signals = sysid.sample_diagram(
+        builder, {"sine": integrator.get_output_port()}, 10.0, SAMPLE_PERIOD
+    )
+    np.testing.assert_allclose(times, np.arange(21) * SAMPLE_PERIOD, atol=1e-12)
+    np.testing.assert_allclose(signals["sine"][:, 0], np.sin(times), atol=1e-7)

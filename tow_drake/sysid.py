@@ -85,6 +85,7 @@ __all__ = [
     "hankel_singular_values",
     "input_persistency",
     "n4sid",
+    "sample_diagram",
     "simulate",
     "ssest",
 ]
@@ -154,6 +155,15 @@ def _as_order(order: Any) -> int:
 def _rms_scale(signal: np.ndarray) -> np.ndarray:
     """Per-channel RMS used to scale data to unit size, shape (channels,)."""
     return np.sqrt(np.mean(signal**2, axis=0))
+
+
+def _unscale(B, C, D, u_scale, y_scale):
+    """B, C, D of a model fitted to u / u_scale and y / y_scale, in the data's units."""
+    return (
+        B / u_scale[np.newaxis, :],
+        C * y_scale[:, np.newaxis],
+        D * y_scale[:, np.newaxis] / u_scale[np.newaxis, :],
+    )
 
 
 # ---------------------------------------------------------------------------------------
@@ -869,9 +879,7 @@ def n4sid(
         B, D = _bd_from_lq(A, C, U, order, L11, L31, i, m, p, feedthrough)
         x0 = np.zeros(order)
         how = "LQ factor" if bd_estimate == "subspace" else "LQ factor (unstable or defective A)"
-    B = B / u_scale[np.newaxis, :]
-    C = C * y_scale[:, np.newaxis]
-    D = D * y_scale[:, np.newaxis] / u_scale[np.newaxis, :]
+    B, C, D = _unscale(B, C, D, u_scale, y_scale)
     return StateSpaceModel(
         A,
         B,
@@ -1238,9 +1246,7 @@ def ssest(
         ftol=1e-12,
     )
     A, B, C, D, x0 = structure.matrices(result.x)
-    B = B / u_scale[np.newaxis, :]
-    C = C * y_scale[:, np.newaxis]
-    D = D * y_scale[:, np.newaxis] / u_scale[np.newaxis, :]
+    B, C, D = _unscale(B, C, D, u_scale, y_scale)
     return StateSpaceModel(
         A,
         B,
@@ -1259,6 +1265,61 @@ def ssest(
             "message": str(result.message),
         },
     )
+
+
+# ---------------------------------------------------------------------------------------
+# Records from Drake
+# ---------------------------------------------------------------------------------------
+
+
+def sample_diagram(
+    builder,
+    ports: dict[str, Any],
+    duration: float,
+    sample_period: float,
+    *,
+    integrator: str = "runge_kutta5",
+    accuracy: float = 1e-8,
+) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+    """Simulate a Diagram with Drake and sample output ports every ``sample_period``.
+
+    Parameters
+    ----------
+    builder : pydrake.systems.framework.DiagramBuilder
+        Holds the systems, connected; this function adds the loggers and builds it.
+    ports : dict of str -> OutputPort
+        The signals to record (e.g. a wave source's ``roll_moment`` and a ship's
+        ``roll_angle``).
+    duration : float
+        Simulated time (s), > 0.
+    sample_period : float
+        Sampling (s), > 0; samples at t = k sample_period, k = 0 .. duration / period.
+    integrator : str
+        Scheme name for ``ResetIntegratorFromFlags`` (default ``runge_kutta5``, which
+        takes far fewer steps than Drake's default RK3 at tight accuracy on wave-driven
+        models).
+    accuracy : float
+        Integrator target accuracy.
+
+    Returns
+    -------
+    times : ndarray, shape (N,)  (s)
+    signals : dict of str -> ndarray, shape (N, port size)
+    """
+    from pydrake.systems.analysis import ResetIntegratorFromFlags, Simulator
+    from pydrake.systems.primitives import LogVectorOutput
+
+    duration = require_positive("duration", duration, "s")
+    sample_period = require_positive("sample_period", sample_period, "s")
+    loggers = {name: LogVectorOutput(port, builder, sample_period) for name, port in ports.items()}
+    simulator = Simulator(builder.Build())
+    ResetIntegratorFromFlags(simulator, integrator, sample_period)
+    simulator.get_mutable_integrator().set_target_accuracy(accuracy)
+    simulator.AdvanceTo(duration)
+    context = simulator.get_context()
+    logs = {name: logger.FindLog(context) for name, logger in loggers.items()}
+    times = next(iter(logs.values())).sample_times()
+    return times, {name: log.data().T for name, log in logs.items()}
 
 
 # ---------------------------------------------------------------------------------------
