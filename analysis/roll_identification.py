@@ -60,6 +60,7 @@ THESIS_LOW_ORDER_FIT = 50.0  # %, thesis Table 11
 STEADY_STATE_START = 300.0  # s, regular-wave transient decays as exp(-zeta wn t): 1e-4 here
 BOW_QUARTERING = 3.0 * math.pi / 4.0  # rad, wave direction with heave, roll and pitch loads
 PLAIN_SUBSPACE = "n4sid, B and D from the LQ factor"  # the classical PO-MOESP B, D step
+NONLINEAR_RECORD = "regular wave, nonlinear roll"
 
 
 @dataclass
@@ -448,7 +449,13 @@ def persistency_analysis(regular: Record, jonswap: Record, wave_frequency: float
 
 
 def write_persistency(
-    result: dict, fits_regular: list[dict], holds: dict, wave_frequency: float, folder: Path
+    result: dict,
+    fits_regular: list[dict],
+    fits_nonlinear: list[dict],
+    nonlinear_amplitude: float,
+    holds: dict,
+    wave_frequency: float,
+    folder: Path,
 ) -> None:
     """persistency.md: the regular-wave analysis, every sentence built from the numbers."""
     regular, jonswap = result["regular"], result["jonswap"]
@@ -463,6 +470,12 @@ def write_persistency(
     determined_on = all(abs(g - 1.0) < 0.05 for g in on_gain)
     wrong_off = all(abs(g - 1.0) > 0.3 for g in off_gain)
     zoh = holds["regular wave"]["zoh"]
+    nl_fits = [
+        r["fit_validation_percent"] for r in fits_nonlinear if r["method"] in ("n4sid", "ssest")
+    ]
+    plain_best = max(
+        r["fit_validation_percent"] for r in fits_regular if r["method"] == PLAIN_SUBSPACE
+    )
     lines = [
         "# Regular wave: persistency of excitation",
         "",
@@ -486,8 +499,13 @@ def write_persistency(
         "so the fit does not rank models here. Of the causes of the thesis's lower fits, "
         f"the numbers here support one: a zero-order-hold structure (the exact model "
         f"discretised by ZOH) fits only {zoh:.1f} % on this record, against "
-        f"{holds['regular wave']['foh']:.1f} % for FOH. Nonlinearity of the CFD ship and "
-        "its short record are not tested here.",
+        f"{holds['regular wave']['foh']:.1f} % for FOH. The nonlinear roll model "
+        f"(quadratic damping, softening GZ) under the same wave, steady amplitude "
+        f"{np.degrees(nonlinear_amplitude):.1f} deg, fits "
+        f"{min(nl_fits):.1f} to {max(nl_fits):.1f} % with n4sid and ssest: at this "
+        "amplitude the nonlinearity does not explain the thesis's fits either. The "
+        "classical subspace B, D step (from the LQ factor) fails outright on these records "
+        f"(best {plain_best:.3g} %); the CFD ship's own effects are not tested here.",
         "",
         f"Two models identified on the steady-state part only (t >= {STEADY_STATE_START:.0f} s):",
         "",
@@ -603,6 +621,11 @@ def main(argv: list[str] | None = None) -> int:
         rng=rng,
     )
     records = [jonswap, regular]
+    nonlinear = make_record(
+        NONLINEAR_RECORD,
+        *simulate_roll(WaveField.regular(wave), duration, variant="nonlinear"),
+        rng=rng,
+    )
 
     rows, all_models = [], {}
     for record in records:
@@ -612,6 +635,12 @@ def main(argv: list[str] | None = None) -> int:
         )
         rows += record_rows
         all_models[record.name] = models
+    nonlinear_orders = sorted({2, max(orders)})
+    print(f"identifying orders {nonlinear_orders} on {nonlinear.name} ...")
+    nonlinear_rows, _ = identify_orders(
+        nonlinear, nonlinear_orders, quick=args.quick, use_sippy=False
+    )
+    rows += nonlinear_rows
     holds = {record.name: hold_check(record) for record in records}
     truth_rows = [
         describe(discretised_truth("foh"), record, "true model (FOH)", 2) for record in records
@@ -681,6 +710,8 @@ def main(argv: list[str] | None = None) -> int:
         write_persistency(
             persistency,
             [r for r in rows if r["record"] == "regular wave"],
+            [r for r in rows if r["record"] == NONLINEAR_RECORD],
+            float(np.max(np.abs(nonlinear.y_clean[nonlinear.half :]))),
             holds,
             wave_frequency,
             folder,
