@@ -454,16 +454,29 @@ class StateSpaceModel:
         """Natural period (s) and damping ratio of the dominant oscillatory pole pair.
 
         Dominant: the complex pair with the largest :meth:`residues`, or, if an input
-        record ``u`` is given, the largest :meth:`modal_output_std` under that input (the
-        pole pair that carries most of the response, not a lightly damped but unexcited
-        one). Natural period 2 pi / |s| with s = ln(z) / dt. Raises ValueError if the model
-        has no complex pole pair.
+        record ``u`` is given, the largest :meth:`modal_output_std` under that input among
+        the pairs whose natural frequency lies in the input's band (where its Welch power
+        spectrum exceeds 1 % of its peak; all pairs if none does) — the pole pair that
+        carries the response, not a lightly damped or near-cancelled one outside the
+        excited band. Natural period 2 pi / |s| with s = ln(z) / dt. Raises ValueError if
+        the model has no complex pole pair.
         """
         natural_frequency, damping_ratio, _ = self.damping()
         oscillatory = np.abs(self.poles().imag) > 1e-9
         if not oscillatory.any():
             raise ValueError("the model has no oscillatory (complex) pole pair")
-        weight = self.residues() if u is None else self.modal_output_std(u)
+        if u is None:
+            weight = self.residues()
+        else:
+            u2 = _as_signal("u", u)
+            frequency, power = scipy.signal.welch(
+                u2, fs=1.0 / self.dt, axis=0, nperseg=min(512, u2.shape[0])
+            )
+            excited = 2.0 * math.pi * frequency[power.sum(axis=1) >= 1e-2 * power.sum(axis=1).max()]
+            in_band = (natural_frequency >= excited.min()) & (natural_frequency <= excited.max())
+            if (oscillatory & in_band).any():
+                oscillatory &= in_band
+            weight = self.modal_output_std(u2)
         index = int(np.argmax(np.where(oscillatory, weight, -1.0)))
         return 2.0 * math.pi / natural_frequency[index], float(damping_ratio[index])
 
