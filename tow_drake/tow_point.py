@@ -72,7 +72,10 @@ def TowPoint_(T):
             self._roll_axis_point = require_vector("roll_axis_point", roll_axis_point, 3, "m")
             self._roll_state_input = self.DeclareVectorInputPort("roll_state", 2)
             self._kinematics_output = self.DeclareVectorOutputPort(
-                "kinematics", BasicVector_[T](6), self._calc_kinematics
+                "kinematics",
+                BasicVector_[T](6),
+                self._calc_kinematics,
+                prerequisites_of_calc={self.input_port_ticket(self._roll_state_input.get_index())},
             )
 
         def _construct_copy(self, other, converter=None):
