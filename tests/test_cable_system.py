@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+import scipy.optimize
 from pydrake.systems.analysis import ResetIntegratorFromFlags, Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput
@@ -214,12 +215,60 @@ def _towed_body_run(time_step, lumped, duration):
     return log.sample_times(), log.data()
 
 
-def test_tie_frequency_estimate():
-    """omega = sqrt(EA / (l_e m)) is about 47 rad/s for 10 m elements and 416 kg (issue 3)."""
+def _body_axial_frequency(length, num_elements):
+    """Axial angular frequency of a 416 kg point body hung in air on the cable (rad/s).
+
+    From the eigenvalues of AncfCable.linearize about the static state (end A pinned, the
+    body lumped at end B): the mode whose eigenvector has the largest share of the body's
+    vertical (axial) coordinate.
+    """
+    body = TowedBodyParams(
+        mass=TIE_FREQUENCY_BODY_MASS, added_mass=0.0, displaced_volume=0.0, drag_area=0.0
+    )
+    cable = AncfCable(CableParams(length=length), num_elements, WaterParams.air(), end_b=body)
+    context = cable.CreateDefaultContext()
+    cable.GetInputPort("end_a_kinematics").FixValue(context, np.zeros(6))
+    cable.solve_static(context)  # hangs straight down: the body's z is the cable's axis
+    a_matrix, _ = cable.linearize(context)
+    eigenvalues, eigenvectors = np.linalg.eig(a_matrix)
+    n = cable.num_coordinates
+    oscillating = np.abs(eigenvalues.imag) > 1e-6  # (rad/s) not the pinned ends' zero modes
+    shapes = np.abs(eigenvectors[:n, oscillating])
+    body_axial = shapes[n - 6 + 2] / shapes.max(axis=0)
+    return abs(eigenvalues[oscillating][np.argmax(body_axial)].imag)
+
+
+def test_tie_frequency_of_a_light_body_on_one_element():
+    """The tie frequency omega = sqrt(EA / (l_e m)) is the body's mode on the end element.
+
+    Measured: a 416 kg body on one 10 m element pinned at its other end (the held-force
+    coupling sees the end element's stiffness over a short step). The element's own
+    consistent mass (rho A l_e / 3 = 5.7 kg) lowers it by 0.7 %, so the tolerance is 1 %.
+    Measured 46.87 rad/s against the estimate 47.13 rad/s.
+    """
     params = CableParams()
-    omega = np.sqrt(params.axial_stiffness / (10.0 * TIE_FREQUENCY_BODY_MASS))
-    assert omega == pytest.approx(47.1, abs=0.1)
-    assert omega * 0.02 < 1.0 < omega * 0.05  # held force: stable at 20 ms, not at 50 ms
+    element_length = params.length / 20
+    estimate = np.sqrt(params.axial_stiffness / (element_length * TIE_FREQUENCY_BODY_MASS))
+    measured = _body_axial_frequency(element_length, 1)
+    assert measured == pytest.approx(estimate, rel=0.01)
+    assert measured * 0.02 < 1.0 < measured * 0.05  # held force: omega h at 20 and 50 ms
+
+
+def test_light_body_on_the_whole_cable_matches_the_rod_with_end_mass():
+    """On the whole 200 m cable (20 elements) the body's axial mode is far slower.
+
+    Reference: a uniform elastic rod, fixed at one end, with an end mass m:
+    ``x tan x = rho A L / m``, ``omega = x c / L``, ``c = sqrt(EA / (rho A))``. Tolerance
+    1e-3 relative (the discretisation error of 20 elements on the fundamental is ~3e-5).
+    The tie frequency of the held coupling (above) is thus an upper bound: what a step
+    short enough to resolve one element's stretching sees.
+    """
+    params = CableParams()
+    mass_ratio = params.mass_per_length * params.length / TIE_FREQUENCY_BODY_MASS
+    root = scipy.optimize.brentq(lambda x: x * np.tan(x) - mass_ratio, 1e-6, np.pi / 2 - 1e-9)
+    wave_speed = np.sqrt(params.axial_stiffness / params.mass_per_length)
+    expected = root * wave_speed / params.length
+    assert _body_axial_frequency(params.length, 20) == pytest.approx(expected, rel=1e-3)
 
 
 @pytest.mark.slow
