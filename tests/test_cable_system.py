@@ -289,6 +289,24 @@ def test_held_tie_force_on_light_body_is_unstable_at_50ms_and_lumped_body_is_not
     np.testing.assert_allclose(lumped[:, -1], fine[:, -1], atol=2.0)  # (N)
 
 
+@pytest.mark.slow
+def test_held_tie_force_on_light_body_is_stable_at_20ms():
+    """The same 416 kg body fed the held force at 20 ms (omega h = 0.94) stays bounded.
+
+    Against the lumped end body at the same step (solved inside the cable's step): after the
+    release transient has rung down (t > 8 s) the force swing is the physical one (about
+    40 N peak-to-peak, the bar is 200 N) and the two traces agree within 2 N (measured
+    1.2 N; before 8 s the one-step lag of the held force shows in the axial ringing).
+    """
+    physical_swing = 200.0  # (N) as in the 50 ms test
+    agreement = 2.0  # (N) on a ~3 kN force
+    times, held = _towed_body_run(0.02, lumped=False, duration=12.0)
+    _, lumped = _towed_body_run(0.02, lumped=True, duration=12.0)
+    late = times > 8.0
+    assert np.ptp(held[2, late]) < physical_swing
+    np.testing.assert_allclose(held[:, late], lumped[:, late], atol=agreement)
+
+
 @pytest.mark.parametrize("with_body", [False, True], ids=["free-end", "lumped-end-body"])
 def test_linearize_matches_finite_differences(with_body):
     """A, B from the analytic tangents against central differences of the derivatives.
