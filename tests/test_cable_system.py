@@ -152,6 +152,24 @@ def test_ends_farther_apart_than_the_cable_stretches_raise(time_step):
 
 
 @MODES
+def test_pinned_ends_pulled_apart_during_a_run_raise(time_step):
+    """End inputs moved beyond length (1 + max_strain) = 220 m apart stop the run.
+
+    The error names both inputs, the time and the distance (the limit of set_straight).
+    """
+    cable = AncfCable(CableParams(), 4, WaterParams.air(), time_step=time_step)
+    context = cable.CreateDefaultContext()
+    _fixed_ends(cable, context, np.zeros(3), np.array([219.0, 0.0, 0.0]))
+    cable.set_straight(context, np.zeros(3), [219.0, 0.0, 0.0])
+    simulator = Simulator(cable, context)
+    simulator.AdvanceTo(0.1)  # 9.5 % strain: accepted
+    _fixed_ends(cable, context, np.zeros(3), np.array([225.0, 0.0, 0.0]))
+    expected = r"end_a_kinematics.*end_b_kinematics.*225 m apart at t = 0\.1 s.*at most 220 m"
+    with pytest.raises(ValueError, match=expected):
+        simulator.AdvanceTo(0.3)
+
+
+@MODES
 def test_nan_input_raises_naming_the_port(time_step):
     cable = AncfCable(CableParams(), 4, time_step=time_step, end_b="free")
     context = cable.CreateDefaultContext()

@@ -181,7 +181,12 @@ class AncfCable(LeafSystem):
     newton_tolerance : float
         Largest Newton correction of a coordinate at convergence (m). Default 1e-8.
     max_strain : float
-        Axial strain above which the state is declared diverged (-). Default 0.1.
+        Axial strain above which the state is declared diverged (-). Default 0.1. It also
+        bounds the ends: with both ends pinned, end inputs more than ``length (1 +
+        max_strain)`` apart raise a ValueError naming both inputs, the time and the
+        distance, at every evaluation (continuous) or step (discrete), as
+        :meth:`set_straight` does for its points. (:meth:`solve_static` is stricter: the
+        kernel statics accepts at most ``length (1 + 0.01)``.)
     max_node_speed : float
         Node speed above which the state is declared diverged (m/s). Default 500. Both
         are checked after every accepted step of the continuous mode and every 10 steps of
@@ -262,6 +267,8 @@ class AncfCable(LeafSystem):
         self._prescribed = np.concatenate(prescribed) if prescribed else np.zeros(0, dtype=int)
         self._free_mask = np.ones(self.num_coordinates, dtype=bool)
         self._free_mask[self._prescribed] = False
+        self._both_pinned = self._end_kinds == [END_PINNED, END_PINNED]
+        self._end_distance_limit = (1.0 + self.max_strain) * params.length  # (m) as set_straight
 
         straight = self.model.straight_configuration(
             np.zeros(3), np.array([params.length, 0.0, 0.0])
@@ -455,13 +462,32 @@ class AncfCable(LeafSystem):
         return forces
 
     def _impose_pinned_ends(self, context, q: np.ndarray, v: np.ndarray) -> None:
-        """Overwrite the pinned ends' coordinates by the kinematics inputs (in place)."""
+        """Overwrite the pinned ends' coordinates by the kinematics inputs (in place).
+
+        Raises
+        ------
+        ValueError
+            If both ends are pinned and their inputs are farther apart than the cable can
+            stretch to, ``length (1 + max_strain)`` (the limit of :meth:`set_straight`).
+        """
         for end in range(2):
             if self._end_kinds[end] == END_PINNED:
                 kinematics = self._end_kinematics(context, end)
                 indices = self._end_position_indices[end]
                 q[indices] = kinematics[:3]
                 v[indices] = kinematics[3:]
+        if self._both_pinned:
+            chord = q[self._end_position_indices[1]] - q[self._end_position_indices[0]]
+            distance = float(np.sqrt(chord @ chord))
+            if not distance <= self._end_distance_limit:
+                raise ValueError(
+                    f"AncfCable inputs 'end_a_kinematics' (position "
+                    f"{q[self._end_position_indices[0]]} m) and 'end_b_kinematics' (position "
+                    f"{q[self._end_position_indices[1]]} m) are {distance:.6g} m apart at "
+                    f"t = {context.get_time():.6g} s, farther than the cable of length "
+                    f"{self.params.length:g} m can stretch to (max_strain {self.max_strain:g}: "
+                    f"at most {self._end_distance_limit:.6g} m)"
+                )
 
     def _body_force(self, end: int, v: np.ndarray, current: np.ndarray, applied) -> np.ndarray:
         """Wet weight + drag (+ applied force) on a lumped end body (N)."""
