@@ -201,6 +201,24 @@ def test_diverging_state_reports_time_and_node():
     assert context.get_time() < 5.0
 
 
+def test_discrete_step_that_does_not_converge_reports_time_and_node():
+    """A 1 s implicit step on the released pendulum fails: the error says when and where.
+
+    The free end whips faster than Newton can follow even after six halvings of the step;
+    the error names the step's start time and the node of the largest Newton correction.
+    """
+    cable = AncfCable(
+        CableParams(), 10, WaterParams.air(), time_step=1.0, end_b="free", spectral_radius=1.0
+    )
+    context = cable.CreateDefaultContext()
+    cable.GetInputPort("end_a_kinematics").FixValue(context, np.zeros(6))
+    cable.set_straight(context, [0, 0, 0], [200.0, 0, 0])
+    expected = r"diverged in the step from t = [0-9.]+ s: Newton did not converge.*node \d+"
+    with pytest.raises(CableDivergenceError, match=expected):
+        Simulator(cable, context).AdvanceTo(20.0)
+    assert 0.0 < context.get_time() < 20.0
+
+
 TIE_FREQUENCY_BODY_MASS = 416.0  # (kg) the thesis towfish
 
 
