@@ -448,6 +448,43 @@ def persistency_analysis(regular: Record, jonswap: Record, wave_frequency: float
     }
 
 
+def subspace_comparison(rows: list[dict], low_orders: list[int]) -> list[str]:
+    """Sentences on the low-order subspace results, each built from the numbers."""
+
+    def fits(label: str) -> list[float]:
+        return [
+            r["fit_validation_percent"]
+            for r in rows
+            if r["record"] == "JONSWAP" and r["method"] == label and r["order"] in low_orders
+        ]
+
+    floor = 100.0 * (1.0 - NOISE_FRACTION) - 3.0
+    ours, plain, sippy = fits("n4sid"), fits(PLAIN_SUBSPACE), fits("SIPPY N4SID")
+    lines = []
+    if ours and plain and min(ours + plain) >= floor:
+        lines.append(
+            "tow_drake's subspace step reaches the noise floor at every low order with either "
+            f"B, D step (simulation least squares: {min(ours):.1f} % or more; the classical "
+            f"LQ-factor step: {min(plain):.1f} % or more). A correct plain subspace "
+            "estimate does not fail on this band-limited record."
+        )
+    elif plain:
+        lines.append(
+            f"The classical LQ-factor B, D step fits {min(plain):.1f}-{max(plain):.1f} % at "
+            f"orders {low_orders}, the simulation least-squares step {min(ours):.1f} % or more."
+        )
+    if sippy:
+        verdict = "fails" if max(sippy) < 50.0 else "does not fail"
+        listed = ", ".join(f"{f:.1f}" for f in sippy)
+        lines.append(
+            f"SIPPY's N4SID on the same data {verdict} at low order ({listed} % at orders "
+            f"{low_orders}): the issue's 'plain low-order subspace' failure is that "
+            "implementation's, and ssest repairs it (tests/test_sysid.py starts ssest from "
+            "SIPPY's order-2 model)."
+        )
+    return lines
+
+
 def write_persistency(
     result: dict,
     fits_regular: list[dict],
@@ -494,18 +531,25 @@ def write_persistency(
         f"Fit on the whole regular-wave record (start-up transient included), validation "
         f"half, n4sid and ssest at every order: {low:.1f} to {high:.1f} % (noise floor "
         f"{floor:.0f} %). The thesis's {THESIS_HIGH_ORDER_FIT} % (high order) and "
-        f"{THESIS_LOW_ORDER_FIT} % (low order) are not reproduced with this linear truth: "
-        "a linear model driven by one sinusoid is fitted to the noise floor at any order, "
-        "so the fit does not rank models here. Of the causes of the thesis's lower fits, "
-        f"the numbers here support one: a zero-order-hold structure (the exact model "
-        f"discretised by ZOH) fits only {zoh:.1f} % on this record, against "
-        f"{holds['regular wave']['foh']:.1f} % for FOH. The nonlinear roll model "
-        f"(quadratic damping, softening GZ) under the same wave, steady amplitude "
-        f"{np.degrees(nonlinear_amplitude):.1f} deg, fits "
-        f"{min(nl_fits):.1f} to {max(nl_fits):.1f} % with n4sid and ssest: at this "
-        "amplitude the nonlinearity does not explain the thesis's fits either. The "
-        "classical subspace B, D step (from the LQ factor) fails outright on these records "
-        f"(best {plain_best:.3g} %); the CFD ship's own effects are not tested here.",
+        f"{THESIS_LOW_ORDER_FIT} % (low order) "
+        + (
+            "are not reproduced with this linear truth: every order fits within 3 points of "
+            "the noise floor, so on one sinusoid the fit does not rank models."
+            if low >= floor - 3.0
+            else f"compare with {low:.1f} % at the worst order here."
+        )
+        + f" A zero-order-hold structure (the exact model discretised by ZOH) fits "
+        f"{zoh:.1f} % on this record, against {holds['regular wave']['foh']:.1f} % for FOH. "
+        f"The nonlinear roll model (quadratic damping, softening GZ) under the same wave, "
+        f"steady amplitude {np.degrees(nonlinear_amplitude):.1f} deg, fits "
+        f"{min(nl_fits):.1f} to {max(nl_fits):.1f} % with n4sid and ssest"
+        + (
+            ": at this amplitude the nonlinearity does not lower the fit."
+            if min(nl_fits) >= floor - 3.0
+            else ": the nonlinearity lowers the fit."
+        )
+        + f" The classical LQ-factor B, D step fits at best {plain_best:.1f} %. The CFD "
+        "ship's own effects are not modelled here.",
         "",
         f"Two models identified on the steady-state part only (t >= {STEADY_STATE_START:.0f} s):",
         "",
@@ -788,17 +832,7 @@ def main(argv: list[str] | None = None) -> int:
             if fits:
                 text = ", ".join(f"{f:.1f}" for f in fits)
                 lines.append(f"- {label} at orders {low_orders}: {text}")
-        lines += [
-            "",
-            "A and C come from the same subspace step in every tow_drake row; the rows "
-            "differ in how B, D and the initial state are found. From the LQ factor (the "
-            "classical step, as SIPPY's regression on the state sequence) they are "
-            "ill-determined on this band-limited input, and the low-order models fail; by "
-            "least squares on the simulated output with the initial state estimated "
-            "(tow_drake's default n4sid) the subspace model alone reaches the noise floor, "
-            "and ssest (output-error refinement) keeps it there and repairs a failed start "
-            "(tests/test_sysid.py starts ssest from SIPPY's failed order-2 model).",
-        ]
+        lines += ["", *subspace_comparison(rows, low_orders)]
         lines += [
             "",
             "MIMO (elevation, roll moment -> heave, roll, pitch), validation fits "

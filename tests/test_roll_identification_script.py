@@ -48,6 +48,7 @@ def test_writes_every_result_file(short_run):
 def test_low_order_ssest_recovers_the_roll_mode(short_run):
     summary = json.loads((short_run / "summary.json").read_text())
     truth = roll_coefficients()
+    assert summary["jonswap_ssest_acceptance"]
     for row in summary["jonswap_ssest_acceptance"]:
         assert row["fit_validation_percent"] >= 95.0
         assert row["stable"]
@@ -57,6 +58,7 @@ def test_low_order_ssest_recovers_the_roll_mode(short_run):
 
 def test_first_order_hold_is_the_right_discrete_truth(short_run):
     holds = json.loads((short_run / "summary.json").read_text())["hold_check_fit_percent"]
+    assert holds
     for fits in holds.values():
         assert fits["foh"] > 96.5  # noise floor 98 %
         assert fits["zoh"] < fits["foh"] - 5.0
@@ -66,27 +68,29 @@ def test_regular_wave_is_persistently_exciting_of_order_two_only(short_run):
     persistency = json.loads((short_run / "summary.json").read_text())["persistency"]
     assert persistency["regular"]["numerical_rank"] == 2
     assert persistency["jonswap"]["numerical_rank"] > 2
+    assert persistency["steady_state_models"]
     for row in persistency["steady_state_models"]:
         # determined at the wave frequency, not elsewhere
         assert row["gain_ratio_at_wave_frequency"] == pytest.approx(1.0, abs=0.05)
         assert row["fit_on_regular_validation"] > 95.0
 
 
-def test_plain_subspace_fails_where_the_output_error_steps_succeed(short_run):
-    """Order 2 on JONSWAP: B, D from the LQ factor fail; B, D, x0 by simulation do not."""
+def test_every_subspace_variant_reaches_the_noise_floor_at_low_order(short_run):
+    """Order 2 on JONSWAP: n4sid with either B, D step, and ssest, fit >= 95 %."""
     rows = json.loads((short_run / "summary.json").read_text())["order_table"]
     fit = {
         r["method"]: r["fit_validation_percent"]
         for r in rows
         if r["record"] == "JONSWAP" and r["order"] == 2
     }
-    assert fit["n4sid, B and D from the LQ factor"] < 50.0
+    assert fit["n4sid, B and D from the LQ factor"] >= 95.0
     assert fit["n4sid"] >= 95.0
     assert fit["ssest"] >= 95.0
 
 
 def test_steady_regular_wave_models_are_wrong_off_the_wave_frequency(short_run):
     persistency = json.loads((short_run / "summary.json").read_text())["persistency"]
+    assert persistency["steady_state_models"]
     for row in persistency["steady_state_models"]:
         assert row["fit_on_jonswap_validation"] < 50.0
         assert abs(row["gain_ratio_at_roll_natural_frequency"] - 1.0) > 0.3

@@ -231,19 +231,23 @@ def test_ssest_low_order_on_wave_input_from_a_failed_subspace_start(wave_record)
     assert damping == pytest.approx(ROLL_DAMPING_RATIO, rel=0.10)
 
 
-def test_ssest_repairs_the_classical_subspace_estimate(wave_record):
-    """B, D from the LQ factor are ill-determined on band-limited input; ssest fixes them."""
+def test_classical_subspace_b_d_step_is_consistent_on_band_limited_input(wave_record):
+    """B, D from the LQ factor (no L11 inverse) agree with the truth inside the band.
+
+    A correct classical PO-MOESP estimate does not fail at low order on wave-like
+    input: the DC gain and the gain at the roll resonance match the truth, and the
+    validation fit is at the noise floor. (SIPPY's N4SID fails on the same data: see
+    test_ssest_low_order_on_wave_input_from_a_failed_subspace_start.)
+    """
     u, _, y = wave_record
     half = u.size // 2
     plain = sysid.n4sid(u[:half], y[:half], 2, SAMPLE_PERIOD, bd_estimate="subspace")
-    _, plain_fit, _ = sysid.compare(plain, u[half:], y[half:])
-    model = sysid.ssest(u[:half], y[:half], 2, SAMPLE_PERIOD, initial_model=plain)
-    _, fit, _ = sysid.compare(model, u[half:], y[half:])
-    assert plain_fit < 50.0
-    assert fit >= 95.0
-    period, damping = model.dominant_mode()
-    assert period == pytest.approx(2 * np.pi / ROLL_NATURAL_FREQUENCY, rel=0.01)
-    assert damping == pytest.approx(ROLL_DAMPING_RATIO, rel=0.10)
+    truth = first_order_hold_truth()
+    omega = np.array([0.0, ROLL_NATURAL_FREQUENCY])
+    gain_ratio = np.abs(plain.frequency_response(omega) / truth.frequency_response(omega))
+    np.testing.assert_allclose(gain_ratio[:, 0, 0], 1.0, atol=0.05)
+    _, fit, _ = sysid.compare(plain, u[half:], y[half:])
+    assert fit > NOISE_FLOOR_FIT - 0.5
 
 
 @pytest.mark.parametrize("order", [2, 3, 4], ids=["order-2", "order-3", "order-4"])

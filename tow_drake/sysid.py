@@ -780,19 +780,27 @@ def _choose_horizon(u, y, order: int, horizon: int | None) -> int:
 
 
 def _bd_from_lq(A, C, U, order, L11, L31, horizon, m, p, feedthrough: bool):
-    """B and D from the LQ factor (PO-MOESP): U2^T T_i(B, D) = U2^T L31 L11^-1."""
+    """B and D from the LQ factor (PO-MOESP): U2^T T_i(B, D) L11 = U2^T L31.
+
+    U2 spans the orthogonal complement of the observability matrix and T_i is the
+    block-Toeplitz matrix of (D, C B, C A B, ...). The equation is kept with L11 on the
+    right (the future inputs' LQ factor) instead of inverting it: a band-limited input
+    makes L11 near-singular, and L11^-1 would amplify the noise in the directions the
+    input does not excite. Solved by least squares in vec form, sum_k (L11_k^T kron W_k)
+    vec([D; B]) = vec(U2^T L31), with W_k = [U2_k, U2_(>k) Gamma_(i-k-1)].
+    """
     i, n = horizon, order
     complement = U[:, n:].T  # (i p - n, i p)
-    rhs = scipy.linalg.solve_triangular(L11.T, (complement @ L31).T, lower=False).T
-    # rows: for block column k, complement[:, kp:(k+1)p] D + complement[:, (k+1)p:] G_k B
     observability = np.vstack([C @ np.linalg.matrix_power(A, r) for r in range(i)])
-    lhs_blocks, rhs_blocks = [], []
+    unknowns = (p + n) if feedthrough else n
+    lhs = np.zeros((complement.shape[0] * i * m, unknowns * m))
     for k in range(i):
-        d_part = complement[:, k * p : (k + 1) * p]
         b_part = complement[:, (k + 1) * p :] @ observability[: (i - k - 1) * p]
-        lhs_blocks.append(np.hstack([d_part, b_part]) if feedthrough else b_part)
-        rhs_blocks.append(rhs[:, k * m : (k + 1) * m])
-    solution, *_ = np.linalg.lstsq(np.vstack(lhs_blocks), np.vstack(rhs_blocks), rcond=None)
+        w_k = np.hstack([complement[:, k * p : (k + 1) * p], b_part]) if feedthrough else b_part
+        lhs += np.kron(L11[k * m : (k + 1) * m, :].T, w_k)
+    rhs = (complement @ L31).reshape(-1, order="F")
+    theta, *_ = np.linalg.lstsq(lhs, rhs, rcond=None)
+    solution = theta.reshape(unknowns, m, order="F")
     if feedthrough:
         return solution[p:], solution[:p]
     return solution, np.zeros((p, m))
