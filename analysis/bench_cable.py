@@ -31,16 +31,46 @@ import math
 import os
 import pstats
 import shutil
+import subprocess
 import tempfile
 import time
 from pathlib import Path
 
-import numpy as np
-from pydrake.systems.analysis import ResetIntegratorFromFlags, Simulator
+# One core: the numerical libraries size their thread pools when first imported, so this
+# precedes the numpy, scipy, numba and Drake imports (a value already set wins; when this
+# module is imported into a process that already loaded numpy, it has no effect there).
+for _threads_variable in (
+    "OMP_NUM_THREADS",
+    "OPENBLAS_NUM_THREADS",
+    "MKL_NUM_THREADS",
+    "NUMBA_NUM_THREADS",
+):
+    os.environ.setdefault(_threads_variable, "1")
 
-from tow_drake import AncfCable, CableParams, WaterParams
-from tow_drake.cable.ancf import AncfCableModel
-from tow_drake.output import atomic_output_dir
+import numpy as np  # noqa: E402
+from pydrake.systems.analysis import ResetIntegratorFromFlags, Simulator  # noqa: E402
+
+from tow_drake import AncfCable, CableParams, WaterParams  # noqa: E402
+from tow_drake.cable.ancf import AncfCableModel  # noqa: E402
+from tow_drake.output import atomic_output_dir  # noqa: E402
+
+THREAD_VARIABLES = (
+    "OMP_NUM_THREADS",
+    "OPENBLAS_NUM_THREADS",
+    "MKL_NUM_THREADS",
+    "NUMBA_NUM_THREADS",
+)
+
+
+def uptime() -> str:
+    """The ``uptime`` line (load averages over 1, 5, 15 min), or os.getloadavg() without it."""
+    try:
+        return subprocess.run(
+            ["uptime"], capture_output=True, text=True, check=True, timeout=5
+        ).stdout.strip()
+    except (OSError, subprocess.SubprocessError):
+        return f"load average: {', '.join(f'{value:.2f}' for value in os.getloadavg())}"
+
 
 CASE5_PARAMS = {"normal_drag_coefficient": 1.2, "tangential_drag_coefficient": 0.01}
 CASE5_RELEASE_ANGLE = math.radians(45.0)  # (rad) start: straight, at rest
@@ -457,10 +487,12 @@ def add_errors(rows: list[dict], references: dict) -> None:
 
 
 def markdown(force_rows, rows, load) -> str:
+    threads = ", ".join(f"{name}={os.environ.get(name, 'unset')}" for name in THREAD_VARIABLES)
     lines = [
         "# ANCF tow cable benchmark",
         "",
-        f"Load average during the run: {load}. One core, this machine; timings are noisy.",
+        f"`uptime` at the start: {load['start']}; at the end: {load['end']}. One core "
+        f"({threads}), this machine; timings on a shared machine are noisy.",
         "",
         "## Force evaluation (microseconds per call)",
         "",
@@ -507,7 +539,7 @@ def markdown(force_rows, rows, load) -> str:
 
 
 def run(quick: bool, output_dir: Path, peers: bool = True) -> dict:
-    load = os.getloadavg()
+    load = {"start": uptime()}
     element_counts = (10, 20, 40, 80)
     force_rows = bench_force_evaluation(
         element_counts if not quick else (10, 20), 0.03 if quick else 0.3
@@ -523,7 +555,7 @@ def run(quick: bool, output_dir: Path, peers: bool = True) -> dict:
         reference4 = run_ours("case4", n, "rk3", case4_duration)
         references[("case4", n)] = reference4["end_position"]
         rows.append(reference4)
-        for mode in ("discrete_2.5ms", "discrete_10ms"):
+        for mode in ("discrete_2.5ms", "discrete_5ms", "discrete_10ms"):
             rows.append(run_ours("case4", n, mode, case4_duration))
         reference5 = run_ours("case5", n, "discrete_5ms", case5_duration)
         references[("case5", n)] = reference5["end_position"]
@@ -589,6 +621,7 @@ def run(quick: bool, output_dir: Path, peers: bool = True) -> dict:
     for n in counts:
         references[("case5_steady", n)] = CASE5_PODE_END
     add_errors(rows, references)
+    load["end"] = uptime()
     result = {"load_average": load, "force_evaluation": force_rows, "dynamics": rows}
     with atomic_output_dir(output_dir) as scratch:
         (scratch / "bench_cable.md").write_text(markdown(force_rows, rows, load), encoding="utf-8")

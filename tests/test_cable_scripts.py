@@ -68,6 +68,7 @@ def test_benchmark_quick_run_writes_its_table(tmp_path, script):
     result = script("analysis/bench_cable.py").main(["--quick", "--output-dir", str(output)])
     for name in ("bench_cable.md", "bench_cable.json", "profile.txt"):
         assert (output / name).stat().st_size > 0, name
+    assert "load average" in (output / "bench_cable.md").read_text()  # the `uptime` line
     assert json.loads((output / "bench_cable.json").read_text())["dynamics"] == json.loads(
         json.dumps(result["dynamics"])
     )
