@@ -223,13 +223,12 @@ def main(argv: list[str] | None = None) -> int:
     settled = data["t"] >= min(60.0, 0.5 * args.duration)
     true_roll = data["true_roll"][0, settled]
     roll_error = data["identified_smooth"][0, settled] - true_roll
-    shifts = np.arange(0, 11)  # log periods
+    shifts = np.arange(-10, 11)  # log periods; negative: the identified output leads
+    smooth = data["identified_smooth"][0, settled]
     lag_errors = [
-        np.sqrt(
-            np.mean(
-                (data["identified_smooth"][0, settled][k:] - true_roll[: true_roll.size - k]) ** 2
-            )
-        )
+        np.sqrt(np.mean((smooth[k:] - true_roll[: true_roll.size - k]) ** 2))
+        if k >= 0
+        else np.sqrt(np.mean((smooth[:k] - true_roll[-k:]) ** 2))
         for k in shifts
     ]
     filter_lag = float(shifts[int(np.argmin(lag_errors))] * LOG_PERIOD)

@@ -14,6 +14,8 @@ LEVER_ARM = (-138.0, 0.0, -15.0)  # m, body axes: stern, 15 m above the roll axi
 AXIS_POINT = (0.0, 0.0, -3.0)  # m, world NED
 POSITION_TOLERANCE = 1e-12  # m
 
+pytestmark = pytest.mark.filterwarnings("error::RuntimeWarning")
+
 
 def tow_point_kinematics(system, roll_angle, roll_rate):
     context = system.CreateDefaultContext()
@@ -58,6 +60,11 @@ def test_reconstruction_filter_passes_steady_roll():
         hold_reconstruction_filter(0.0)
 
 
+def test_non_finite_roll_state_raises_a_clear_error():
+    with pytest.raises(ValueError, match="roll_state must be finite"):
+        tow_point_kinematics(TowPoint(LEVER_ARM, AXIS_POINT), np.nan, 0.0)
+
+
 def test_bad_lever_arm_raises():
     with pytest.raises(ValueError, match="lever_arm"):
         TowPoint((1.0, 2.0), AXIS_POINT)
@@ -92,7 +99,7 @@ def test_identified_model_drives_the_tow_point_like_the_true_model(short_run):
     assert summary["drake_vs_model_simulation_max_error_rad"] < 1e-9
     assert summary["roll_rms_error_at_samples_deg"] < 0.01 * summary["roll_rms_true_deg"]
     # filter delay (0.23 s) and the discrete output's lead on (t_k, t_k+1] nearly cancel
-    assert summary["filter_lag_s"] <= 0.1
+    assert abs(summary["filter_lag_s"]) <= 0.1  # s, lag or lead
     assert summary["roll_rms_error_filtered_deg"] < 0.05 * summary["roll_rms_true_deg"]
     radius_min, radius_max = summary["tow_point_lever_radius_m"]
     assert radius_min == pytest.approx(15.0, abs=1e-9)  # m, on its circle about the axis

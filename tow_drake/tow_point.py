@@ -92,7 +92,13 @@ def TowPoint_(T):
             return self._roll_axis_point.copy()
 
         def _calc_kinematics(self, context, output) -> None:
-            roll_angle, roll_rate = self._roll_state_input.Eval(context)
+            roll_state = self._roll_state_input.Eval(context)
+            if T is float and not np.all(np.isfinite(roll_state)):
+                raise ValueError(
+                    f"TowPoint roll_state must be finite [rad, rad/s], got {roll_state!r} at "
+                    f"t = {context.get_time()} s (a diverging or unset roll model upstream?)"
+                )
+            roll_angle, roll_rate = roll_state
             c, s = np.cos(roll_angle), np.sin(roll_angle)
             x, y, z = self._lever_arm
             r_OT_W = np.array([x, c * y - s * z, s * y + c * z])  # R_x(phi) r_OT_B
