@@ -436,3 +436,20 @@ def test_sample_diagram_records_ports_at_the_sample_times():
     )
     np.testing.assert_allclose(times, np.arange(21) * SAMPLE_PERIOD, atol=1e-12)
     np.testing.assert_allclose(signals["sine"][:, 0], np.sin(times), atol=1e-7)
+
+
+def test_horizon_is_chosen_from_the_data():
+    """White-input MIMO data need a short horizon; a noisy output-error record saturates.
+
+    The AIC-best ARX order of an order-4 system with 3 outputs driven by white noise is
+    small (the ARX fits it with few lags); on a lightly damped SISO record with output
+    noise the ARX keeps improving and the horizon reaches its cap (documented).
+    """
+    rng = np.random.default_rng(3)
+    A, B, C, D = random_mimo(rng)
+    u = rng.standard_normal((3000, 2))
+    short = sysid.n4sid(u, noisy(sysid.simulate(A, B, C, D, u), rng), 4, 1.0)
+    assert 2 <= short.horizon <= 10
+    u_siso = broadband_input(2000, rng)
+    y_siso = noisy(first_order_hold_truth().simulate(u_siso), rng)
+    assert sysid.n4sid(u_siso, y_siso, 2, SAMPLE_PERIOD).horizon == sysid._MAX_HORIZON
