@@ -4,6 +4,8 @@ Case 4: the 200 m pendulum's energy; case 5: steady towing in a 1 m/s current (s
 dynamic run that settles); case 6: terminal sinking velocity; agreement of the two modes.
 """
 
+import functools
+
 import numpy as np
 import pytest
 from pydrake.systems.analysis import Simulator
@@ -113,8 +115,12 @@ def test_case4_pendulum_energy_discrete():
     """Released horizontal, in air, no damping: energy to 0.02 % of m g L / 2 over 8 s.
 
     Generalized-alpha with rho_inf = 1 conserves energy exactly only for linear problems;
-    here its error falls as h^3 (0.22 % at 10 ms, 0.026 % at 5 ms, 0.006 % at 2.5 ms):
-    the free end whips at 200 m/s near the bottom of the swing.
+    the free end whips at 200 m/s near the bottom of the swing. Measured worst errors (20
+    elements, 8 s, % of m g L / 2): 3.27 % at 10 ms (the energy jumps between 6.0 and
+    6.5 s, 496 step halvings), 0.18 % at 7.5 ms (217 halvings), 0.014 % at 5 ms and
+    0.0021 % at 2.5 ms (no halvings): the 0.02 % bar is met at steps of 5 ms or less.
+    The 10 ms error comes from the kernel's weak axial-stabilisation ("breathing") mode
+    (cable kernel docs); this test runs 2.5 ms.
     """
     cable, context, scale = _pendulum(0.0025, 20)
     simulator = Simulator(cable, context)
@@ -149,26 +155,61 @@ def test_case6_terminal_sinking_velocity(time_step):
     np.testing.assert_allclose(velocities[:, :2], 0.0, atol=1e-4)  # (m/s) RK3 noise
 
 
-@pytest.mark.parametrize(
+TRANSIENT_SAMPLE_PERIOD = 0.01  # (s) end-force samples over the 2-4 s window
+
+
+@functools.cache
+def _towing_transient(time_step, with_body):
+    """Case 5 cable (10 elements) released straight at 45 deg, tow point fixed.
+
+    Returns the node positions at 2 s (m) and the end_a force sampled over 2-4 s (N,
+    shape (samples, 3)); the continuous run (time_step 0) is RK3 at accuracy 1e-5.
+    """
+    cable, context = _case5_cable(time_step, with_body=with_body, num_elements=10)
+    angle = np.radians(45.0)
+    cable.set_straight(context, [0, 0, 0], 200.0 * np.array([np.cos(angle), 0, np.sin(angle)]))
+    simulator = Simulator(cable, context)
+    if time_step == 0.0:
+        simulator.get_mutable_integrator().set_target_accuracy(1e-5)
+    simulator.AdvanceTo(2.0)
+    positions = cable.GetOutputPort("node_positions").Eval(context).copy()
+    forces = []
+    for time in np.arange(2.0, 4.0, TRANSIENT_SAMPLE_PERIOD) + TRANSIENT_SAMPLE_PERIOD:
+        simulator.AdvanceTo(time)
+        forces.append(cable.GetOutputPort("end_a_force").Eval(context).copy())
+    return positions, np.array(forces)
+
+
+TRANSIENT_CASES = pytest.mark.parametrize(
     "time_step, with_body",
     [(0.005, False), (0.02, False), (0.02, True)],
     ids=["5ms", "20ms", "20ms-end-body"],
 )
+
+
+@TRANSIENT_CASES
 def test_modes_agree_on_a_towing_transient(time_step, with_body):
     """Case 5 cable released straight at 45 deg: node positions after 2 s, both modes.
 
-    Agreement within 2 mm (the end moves by some 10 m); the top force differs by the
-    axial ringing that the continuous run keeps and rho_inf = 0.8 damps, so it is compared
-    in the static tests instead.
+    Agreement within 2 mm (the end moves by some 10 m); the instantaneous top force differs
+    by the axial ringing that the continuous run keeps and rho_inf = 0.8 damps (342 against
+    408 N at 2 s, 20 ms), so the force is compared as a window mean (next test).
     """
-    positions = []
-    for step in (0.0, time_step):
-        cable, context = _case5_cable(step, with_body=with_body, num_elements=10)
-        angle = np.radians(45.0)
-        cable.set_straight(context, [0, 0, 0], 200.0 * np.array([np.cos(angle), 0, np.sin(angle)]))
-        simulator = Simulator(cable, context)
-        if step == 0.0:
-            simulator.get_mutable_integrator().set_target_accuracy(1e-5)
-        simulator.AdvanceTo(2.0)
-        positions.append(cable.GetOutputPort("node_positions").Eval(context))
-    assert np.abs(positions[1] - positions[0]).max() <= 0.002
+    reference, _ = _towing_transient(0.0, with_body)
+    positions, _ = _towing_transient(time_step, with_body)
+    assert np.abs(positions - reference).max() <= 0.002
+
+
+@TRANSIENT_CASES
+def test_modes_agree_on_the_end_force_of_a_towing_transient(time_step, with_body):
+    """The force on the tow point (what a vehicle consumes), mean over 2-4 s, both modes.
+
+    Within 1 % of its magnitude. Measured: 570.44 N continuous, 570.47 N at 5 ms, 568.77 N
+    at 20 ms (0.29 %); with the end body 3377.4 against 3378.0 N (0.02 %). The axial
+    ringing (standard deviation 112 N without the body) averages out over the window.
+    """
+    _, reference = _towing_transient(0.0, with_body)
+    _, forces = _towing_transient(time_step, with_body)
+    reference_mean = reference.mean(axis=0)
+    difference = np.linalg.norm(forces.mean(axis=0) - reference_mean)
+    assert difference <= 0.01 * np.linalg.norm(reference_mean)

@@ -77,8 +77,14 @@ factorisation and the step's mass matrix are kept on the system object between u
 tolerance), so one AncfCable instance should advance one context at a time.
 
 Measured agreement of the modes (tests/test_cable_dynamics.py): node positions within
-2 mm after a 2 s towing transient (discrete 5 and 20 ms against RK3 at 1e-5), the
-pendulum's energy within 0.02 % of m g L / 2 in both, identical statics.
+2 mm after a 2 s towing transient (discrete 5 and 20 ms against RK3 at 1e-5), end-force
+means over 2-4 s of that transient within 1 %, identical statics. The pendulum's energy
+(case 4, 8 s, rho_inf = 1) stays within the 0.02 % of m g L / 2 bar in the continuous
+mode (RK3 at 1e-3, tested with 10 elements) and in the discrete mode (20 elements) at
+steps of 5 ms or less (0.014 % at 5 ms, 0.0021 % at 2.5 ms); at 7.5 ms it is 0.18 % and
+at 10 ms 3.2 % (the step halves hundreds of times while the free end whips, and the
+kernel's weak axial-stabilisation mode gains energy): use 5 ms or less where energy
+matters.
 """
 
 from __future__ import annotations
