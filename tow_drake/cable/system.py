@@ -203,7 +203,14 @@ class AncfCable(LeafSystem):
         M depends on the tangents: the continuous mode evaluates M(q) at every call; the
         discrete mode holds M over a step and re-evaluates it at the start of a step once
         a node's unit tangent has turned by more than ``mass_update_angle`` since the last
-        evaluation (checked every 4 steps).
+        evaluation (checked every 4 steps). Measured effect of these approximations on
+        case 5's cable released straight at 45 deg in the 1 m/s current (10 elements,
+        10 s, largest node-position difference): "isotropic" instead of "normal" moves
+        the nodes by 0.37 mm continuous (RK3 at 1e-5; 0.11 mm at the free end) and
+        0.36 mm discrete (20 ms), against a 10 m swing of the end (the 79 % heavier axial
+        inertia mostly shifts the axial ringing); holding M(q) over the discrete step:
+        nothing measurable (20 ms: 0.060 mm from RK3 with ``mass_update_angle`` 0.01 and
+        with 1e-6). "isotropic" makes M constant: the continuous run is 2.3x faster.
     mass_update_angle : float
         See ``added_mass`` (rad). Default 0.01: the inertia error is below m_a * 0.01 * a.
     """
