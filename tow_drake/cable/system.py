@@ -210,7 +210,7 @@ class AncfCable(LeafSystem):
         0.36 mm discrete (20 ms), against a 10 m swing of the end (the 79 % heavier axial
         inertia mostly shifts the axial ringing); holding M(q) over the discrete step:
         nothing measurable (20 ms: 0.060 mm from RK3 with ``mass_update_angle`` 0.01 and
-        with 1e-6). "isotropic" makes M constant: the continuous run is 2.3x faster.
+        with 1e-6). "isotropic" makes M constant: the continuous run is about 2x faster.
     mass_update_angle : float
         See ``added_mass`` (rad). Default 0.01: the inertia error is below m_a * 0.01 * a.
     """
