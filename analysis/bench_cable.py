@@ -52,6 +52,7 @@ from pydrake.systems.analysis import ResetIntegratorFromFlags, Simulator  # noqa
 
 from tow_drake import AncfCable, CableParams, WaterParams  # noqa: E402
 from tow_drake.cable.ancf import AncfCableModel  # noqa: E402
+from tow_drake.cable.cases import TOWING_CASE_CABLE, pendulum_case, towing_case  # noqa: E402
 from tow_drake.output import atomic_output_dir  # noqa: E402
 
 THREAD_VARIABLES = (
@@ -72,7 +73,6 @@ def uptime() -> str:
         return f"load average: {', '.join(f'{value:.2f}' for value in os.getloadavg())}"
 
 
-CASE5_PARAMS = {"normal_drag_coefficient": 1.2, "tangential_drag_coefficient": 0.01}
 CASE5_RELEASE_ANGLE = math.radians(45.0)  # (rad) start: straight, at rest
 CASE5_PODE_END = (186.377, 0.0, 72.563)  # (m) issue 3 case 5 steady free end, NED
 
@@ -99,26 +99,14 @@ def time_call(function, min_time: float = 0.2) -> float:
 
 # ---------------------------------------------------------------- force evaluation
 def case5_cable(num_elements: int, time_step: float) -> tuple[AncfCable, object]:
-    params = CableParams(**CASE5_PARAMS)
-    cable = AncfCable(
-        params,
-        num_elements,
-        WaterParams(current=[1.0, 0.0, 0.0]),
-        time_step=time_step,
-        end_b="free",
-    )
-    context = cable.CreateDefaultContext()
-    cable.GetInputPort("end_a_kinematics").FixValue(context, np.zeros(6))
-    direction = np.array([math.cos(CASE5_RELEASE_ANGLE), 0.0, math.sin(CASE5_RELEASE_ANGLE)])
-    cable.set_straight(context, np.zeros(3), params.length * direction)
-    return cable, context
+    return towing_case(num_elements, time_step, release_angle=CASE5_RELEASE_ANGLE)
 
 
 def bench_force_evaluation(element_counts, min_time: float = 0.2) -> list[dict]:
     rows = []
     water = WaterParams(current=[1.0, 0.0, 0.0])
     for n in element_counts:
-        model = AncfCableModel(CableParams(**CASE5_PARAMS), n, water)
+        model = AncfCableModel(CableParams(**TOWING_CASE_CABLE), n, water)
         q = model.straight_configuration([0, 0, 0], [140.0, 0.0, 140.0])
         rng = np.random.default_rng(0)
         q = q + 1e-3 * rng.standard_normal(q.size)
@@ -186,27 +174,11 @@ def profile_discrete_step(num_elements: int = 20, duration: float = 10.0) -> str
 
 
 # ---------------------------------------------------------------- our cases
-def pendulum(num_elements: int, time_step: float):
-    params = CableParams()
-    cable = AncfCable(
-        params,
-        num_elements,
-        WaterParams.air(),
-        time_step=time_step,
-        end_b="free",
-        spectral_radius=1.0,
-    )
-    context = cable.CreateDefaultContext()
-    cable.GetInputPort("end_a_kinematics").FixValue(context, np.zeros(6))
-    cable.set_straight(context, np.zeros(3), np.array([params.length, 0.0, 0.0]))
-    return cable, context
-
-
 def run_ours(case: str, num_elements: int, mode: str, duration: float) -> dict:
     """mode: 'rk3', 'implicit_euler_50ms' or 'discrete_<ms>ms'."""
     time_step = float(mode.split("_")[1][:-2]) / 1000.0 if mode.startswith("discrete") else 0.0
     if case == "case4":
-        cable, context = pendulum(num_elements, time_step)
+        cable, context = pendulum_case(num_elements, time_step)
     else:
         cable, context = case5_cable(num_elements, time_step)
     simulator = Simulator(cable, context)
@@ -288,7 +260,7 @@ def run_exudyn(case: str, num_elements: int, time_step: float, duration: float) 
         SensorNode,
     )
 
-    params = CableParams(**CASE5_PARAMS) if case == "case5" else CableParams()
+    params = CableParams(**TOWING_CASE_CABLE) if case == "case5" else CableParams()
     water = WaterParams(current=[1.0, 0.0, 0.0]) if case == "case5" else WaterParams.air()
     system_container = exudyn.SystemContainer()
     mbs = system_container.AddSystem()
@@ -387,7 +359,7 @@ def run_exudyn(case: str, num_elements: int, time_step: float, duration: float) 
 
 # ---------------------------------------------------------------- MoorDyn
 def moordyn_input(case: str, num_elements: int, dt_moordyn: float) -> str:
-    params = CableParams(**CASE5_PARAMS) if case == "case5" else CableParams()
+    params = CableParams(**TOWING_CASE_CABLE) if case == "case5" else CableParams()
     water = WaterParams() if case == "case5" else WaterParams.air()
     if case == "case4":
         end = (params.length, 0.0, 0.0)

@@ -11,8 +11,8 @@ import pytest
 from pydrake.systems.analysis import Simulator
 
 from tow_drake import CableParams, WaterParams
+from tow_drake.cable.cases import pendulum_case, towing_case
 from tow_drake.cable.system import AncfCable
-from tow_drake.towed_body import TowedBodyParams
 
 # Case 5 (issue 3): Cn = 1.2, Ct = 0.01, current 1 m/s, tow point fixed at the origin. The
 # references are in the plane of the flow; NED z is down, so "-72.563 m" is z = +72.563.
@@ -26,13 +26,7 @@ ENERGY_TOLERANCE_FRACTION = 2e-4  # of m g L / 2 (issue 3 case 4)
 
 
 def _case5_cable(time_step, with_body, num_elements=40):
-    params = CableParams(normal_drag_coefficient=1.2, tangential_drag_coefficient=0.01)
-    water = WaterParams(current=[1.0, 0.0, 0.0])
-    end_b = TowedBodyParams.reference_end_body(water) if with_body else "free"
-    cable = AncfCable(params, num_elements, water, time_step=time_step, end_b=end_b)
-    context = cable.CreateDefaultContext()
-    cable.GetInputPort("end_a_kinematics").FixValue(context, np.zeros(6))
-    return cable, context
+    return towing_case(num_elements, time_step, with_body=with_body)
 
 
 @pytest.mark.parametrize("time_step", [0.0, 0.05], ids=["continuous", "discrete"])
@@ -86,18 +80,8 @@ def test_case5_dynamic_run_settles_to_the_static_answer(with_body):
 
 
 def _pendulum(time_step, num_elements):
-    params = CableParams()
-    cable = AncfCable(
-        params,
-        num_elements,
-        WaterParams.air(),
-        time_step=time_step,
-        end_b="free",
-        spectral_radius=1.0,
-    )
-    context = cable.CreateDefaultContext()
-    cable.GetInputPort("end_a_kinematics").FixValue(context, np.zeros(6))
-    cable.set_straight(context, [0.0, 0.0, 0.0], [params.length, 0.0, 0.0])
+    cable, context = pendulum_case(num_elements, time_step)
+    params = cable.params
     scale = params.mass_per_length * params.length * 9.81 * params.length / 2.0  # m g L / 2
     return cable, context, scale
 
