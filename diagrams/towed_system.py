@@ -29,6 +29,7 @@ from pydrake.systems.analysis import ResetIntegratorFromFlags, Simulator
 
 from tow_drake.animation import FISH_COLOR, MeshcatRecorder
 from tow_drake.output import write_results
+from tow_drake.plotting import save_figure
 from tow_drake.simulation import run_with_progress
 from tow_drake.towed_system import (
     Scenario,
@@ -81,11 +82,7 @@ def plot_trajectories(result, path: Path) -> None:
     side.invert_yaxis()
     side.set(xlabel="north x (m)", ylabel="depth z (m)", title="side view")
     side.legend()
-    for a in (top, side):
-        a.grid(True, alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save_figure(fig, path)
 
 
 def plot_forces(result, path: Path) -> None:
@@ -98,12 +95,9 @@ def plot_forces(result, path: Path) -> None:
         for i, label in enumerate(("x (north)", "y (east)", "z (down)")):
             ax.plot(t, force[i], label=label)
         ax.set(ylabel="force (N)", title=title)
-        ax.grid(True, alpha=0.3)
         ax.legend()
     axes[1].set_xlabel("time (s)")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save_figure(fig, path)
 
 
 def plot_states(result, path: Path) -> None:
@@ -142,11 +136,7 @@ def plot_states(result, path: Path) -> None:
     ax.plot(t, np.degrees(fish_act[1]), label="elevator")
     ax.set(ylabel="deflection (deg)", title="towfish actuators", xlabel="time (s)")
     ax.legend()
-    for a in axes.flat:
-        a.grid(True, alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save_figure(fig, path)
 
 
 def plot_tension(result, path: Path) -> None:
@@ -157,11 +147,8 @@ def plot_tension(result, path: Path) -> None:
         ax.plot(arc, tension[:, k], label=f"t = {t[k]:.0f} s")
     ax.set(xlabel="arc length from the towing vehicle (m)", ylabel="tension (N)")
     ax.set_title("axial tension along the cable")
-    ax.grid(True, alpha=0.3)
     ax.legend()
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save_figure(fig, path)
 
 
 def animate(result, path: Path) -> None:

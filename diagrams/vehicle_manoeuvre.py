@@ -30,6 +30,7 @@ from pydrake.trajectories import PiecewisePolynomial
 from tow_drake import MarineVehicle, VehicleParams, WaterParams, load_params
 from tow_drake.animation import MeshcatRecorder
 from tow_drake.output import write_results
+from tow_drake.plotting import save_figure
 from tow_drake.simulation import run_with_progress
 from tow_drake.vehicle import rotation_matrix, trim_straight_run
 
@@ -112,11 +113,7 @@ def plot(result: dict, path: Path) -> None:
     ax.plot(t, np.degrees(acts[2]), label="stern plane")
     ax.set(xlabel="time (s)", ylabel="deflection (deg)", title="fins")
     ax.legend()
-    for a in axes.flat:
-        a.grid(True, alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save_figure(fig, path)
 
 
 def animate(result: dict, path: Path) -> None:
