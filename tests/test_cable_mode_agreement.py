@@ -56,8 +56,8 @@ AXIAL_FREQUENCY_RTOL = 5e-5  # the axial modes converge at O(l^2): -4.3e-5 with 
 # prediction (zero-crossing interpolation, the 5 mm amplitude's tension rise (~1e-6),
 # other modes in the initial sine).
 MODE_AMPLITUDE = 0.005  # (m) initial transverse displacement at mid-span
-PERIOD_ERROR_BOUND = 5e-4  # relative period elongation, discrete against continuous
-PERIOD_PREDICTION_TOL = 1e-5  # |measured - predicted| relative elongation
+PERIOD_ERROR_BOUND = 5e-4  # elongation, discrete against continuous (2.98e-4 at 0.05 s)
+PERIOD_PREDICTION_TOL = 1e-5  # |measured - predicted| (measured 6e-7 at 0.05 and 0.025 s)
 PERIODS_MEASURED = 10
 
 
@@ -103,7 +103,7 @@ def test_case2_static_catenary_is_the_same_in_both_modes() -> None:
     discrete_nodes, discrete_h, discrete_mid = _static_answer(STEP)
     assert np.max(np.abs(discrete_nodes - continuous_nodes)) <= MODES_POSITION_TOL
     assert discrete_h == pytest.approx(continuous_h, rel=MODES_H_RTOL)
-    # Both meet the case-2 bar (measured: sag +0.10 mm, H -5e-7 relative).
+    # Both meet the case-2 bar (measured: sag +0.091 mm, H -1.3e-6 relative).
     for h, mid in ((continuous_h, continuous_mid), (discrete_h, discrete_mid)):
         assert abs(mid[2] - sag_ref) < CATENARY_SAG_TOL
         assert h == pytest.approx(h_ref, rel=CATENARY_H_RTOL)
