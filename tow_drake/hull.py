@@ -81,6 +81,8 @@ class HullModel:
         Hull radius at each station (m).
     strip_length : ndarray, shape (n,)
         Quadrature weight (length) of each strip (m).
+    strip_volume : ndarray, shape (n,)
+        Geometric volume of each strip, pi R^2 ds (m^3).
     buoyancy_scale : float
         Displaced volume / geometric volume: scales the section areas for buoyancy (-).
     geometric_volume : float
@@ -112,6 +114,7 @@ class HullModel:
     station: np.ndarray
     radius: np.ndarray
     strip_length: np.ndarray
+    strip_volume: np.ndarray
     buoyancy_scale: float
     geometric_volume: float
     center_of_buoyancy: np.ndarray
@@ -206,6 +209,7 @@ class HullModel:
             station=station,
             radius=radius,
             strip_length=strip_length,
+            strip_volume=area * strip_length,
             buoyancy_scale=volume / geometric_volume,
             geometric_volume=geometric_volume,
             center_of_buoyancy=center_of_buoyancy,
@@ -220,11 +224,6 @@ class HullModel:
             fin_station=x_cb + hull.fin_position * scale,
             diameter=hull.diameter * scale,
         )
-
-    @property
-    def strip_volume(self) -> np.ndarray:
-        """Geometric volume of each strip, pi R^2 ds (m^3)."""
-        return np.pi * self.radius**2 * self.strip_length
 
     @property
     def displaced_volume(self) -> float:
@@ -381,17 +380,12 @@ def restoring_forces(
     """
     x = hull.station
     center_depth = depth + rotation[2, 0] * x
-    fraction = submerged_fraction(center_depth, hull.radius)
-    strip_buoyancy = (
-        water.density
-        * water.gravity
-        * hull.buoyancy_scale
-        * np.pi
-        * hull.radius**2
-        * hull.strip_length
-        * fraction
-    )
-    buoyancy = np.sum(strip_buoyancy)
+    full = water.density * water.gravity * hull.buoyancy_scale * hull.strip_volume
+    if center_depth.dtype != object and (center_depth - hull.radius).min() >= 0.0:
+        strip_buoyancy = full  # deep: every section under water (the common case)
+    else:
+        strip_buoyancy = full * submerged_fraction(center_depth, hull.radius)
+    buoyancy = strip_buoyancy.sum()
     down_in_body = rotation[2, :]  # the NED unit z in body axes (row of R_nb)
     force = (weight - buoyancy) * down_in_body
     # moments: weight at r_g, each strip's buoyancy on the hull axis at (x, 0, 0)
