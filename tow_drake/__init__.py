@@ -8,6 +8,7 @@ identification), then presentation (plots, animation, scripts).
 from tow_drake import sysid  # noqa: F401  (tow_drake.sysid.n4sid after import tow_drake)
 from tow_drake.autopilot import AutopilotGains, PdAutopilot
 from tow_drake.cable import AncfCable
+from tow_drake.guidance import PursuitGuidance
 from tow_drake.params import (
     ActuatorParams,
     CableParams,
@@ -46,6 +47,7 @@ __all__ = [
     "MarineVehicle",
     "MarineVehicle_",
     "PdAutopilot",
+    "PursuitGuidance",
     "RegularWaveParams",
     "Scenario",
     "ShipHeaveRollPitch",

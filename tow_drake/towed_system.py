@@ -2,6 +2,7 @@
 
     towing autopilot -> towing vehicle --tow point kinematics--> cable end A
     towfish autopilot -> towfish       --tow point kinematics--> cable end B
+    pursuit guidance (towfish state, towing tow point) -> towfish autopilot heading
     cable end A force -> towing vehicle tow_force;  cable end B force -> towfish tow_force
 
 Each vehicle is a 6-DOF :class:`~tow_drake.vehicle.MarineVehicle` steered by a
@@ -19,12 +20,18 @@ from pathlib import Path
 
 import numpy as np
 from pydrake.systems.framework import Diagram, DiagramBuilder
-from pydrake.systems.primitives import LogVectorOutput, TrajectorySource, VectorLogSink
+from pydrake.systems.primitives import (
+    LogVectorOutput,
+    MatrixGain,
+    TrajectorySource,
+    VectorLogSink,
+)
 from pydrake.trajectories import PiecewisePolynomial
 
 from tow_drake._validation import require_non_negative, require_positive
 from tow_drake.autopilot import AutopilotGains, PdAutopilot
 from tow_drake.cable import AncfCable
+from tow_drake.guidance import PursuitGuidance
 from tow_drake.params import CableParams, VehicleParams, WaterParams, load_params
 from tow_drake.towed_body import TowedBodyParams
 from tow_drake.vehicle import MarineVehicle, rotation_matrix, trim_straight_run
@@ -66,6 +73,9 @@ class Scenario:
         Default: the thesis towfish.
     towing_gains, towfish_gains : AutopilotGains
         Autopilot gains.
+    towfish_pursuit : bool
+        Steer the towfish at the towing vehicle's tow point (:class:`PursuitGuidance`)
+        instead of the towing vehicle's heading schedule. Default True.
     log_period : float
         Sampling period of the logs (s). Default 0.2.
     """
@@ -88,6 +98,7 @@ class Scenario:
     towfish_gains: AutopilotGains = field(
         default_factory=lambda: AutopilotGains(depth=0.05, pitch=1.0, pitch_rate=1.0)
     )
+    towfish_pursuit: bool = True
     log_period: float = 0.2
 
     def __post_init__(self) -> None:
@@ -191,12 +202,27 @@ def build_tow_system(scenario: Scenario, *, towfish_depth: float | None = None) 
         "towfish_reference",
         TrajectorySource(_reference_schedule(s, fish_depth, 0.0, s.towfish_depth_step)),
     )
-    for vehicle, pilot, reference in (
-        (towing, towing_pilot, towing_reference),
-        (fish, fish_pilot, fish_reference),
+    fish_reference_port = fish_reference.get_output_port()
+    if s.towfish_pursuit:
+        pursuit = builder.AddNamedSystem("towfish_guidance", PursuitGuidance())
+        tow_point_position = builder.AddNamedSystem(
+            "tow_point_position", MatrixGain(np.hstack([np.eye(3), np.zeros((3, 3))]))
+        )
+        builder.Connect(
+            towing.GetOutputPort("tow_point_kinematics"), tow_point_position.get_input_port()
+        )
+        builder.Connect(
+            tow_point_position.get_output_port(), pursuit.GetInputPort("target_position")
+        )
+        builder.Connect(fish.GetOutputPort("state"), pursuit.GetInputPort("follower_state"))
+        builder.Connect(fish_reference_port, pursuit.GetInputPort("reference"))
+        fish_reference_port = pursuit.GetOutputPort("reference")
+    for vehicle, pilot, reference_port in (
+        (towing, towing_pilot, towing_reference.get_output_port()),
+        (fish, fish_pilot, fish_reference_port),
     ):
         builder.Connect(vehicle.GetOutputPort("state"), pilot.GetInputPort("vehicle_state"))
-        builder.Connect(reference.get_output_port(), pilot.GetInputPort("reference"))
+        builder.Connect(reference_port, pilot.GetInputPort("reference"))
         builder.Connect(
             pilot.GetOutputPort("actuator_command"), vehicle.GetInputPort("actuator_command")
         )
@@ -220,7 +246,7 @@ def build_tow_system(scenario: Scenario, *, towfish_depth: float | None = None) 
         "towfish_force": LogVectorOutput(cable.GetOutputPort("end_b_force"), builder, period),
         "cable_nodes": LogVectorOutput(cable.GetOutputPort("node_positions"), builder, period),
         "tension": LogVectorOutput(cable.GetOutputPort("tension"), builder, period),
-        "towfish_reference": LogVectorOutput(fish_reference.get_output_port(), builder, period),
+        "towfish_reference": LogVectorOutput(fish_reference_port, builder, period),
     }
     diagram = builder.Build()
     diagram.set_name("towed_system")
