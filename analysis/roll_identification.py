@@ -40,6 +40,7 @@ from pydrake.systems.framework import DiagramBuilder
 
 from tow_drake import sysid, sysid_plots
 from tow_drake.output import atomic_output_dir
+from tow_drake.plotting import save_figure
 from tow_drake.ship_roll import (
     ShipHeaveRollPitch,
     ShipRoll,
@@ -300,10 +301,7 @@ def plot_pole_zero(models: dict, path: Path) -> None:
     ax.set_ylabel("Im z")
     ax.set_title("Pole-zero map (z-plane)")
     ax.legend(fontsize=7, loc="lower left")
-    ax.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    save_figure(fig, path, dpi=120)
 
 
 def plot_steps(models: dict, path: Path, duration: float = 300.0) -> None:
@@ -315,10 +313,7 @@ def plot_steps(models: dict, path: Path, duration: float = 300.0) -> None:
     ax.set_ylabel("roll per unit moment (deg / GN m)")
     ax.set_title("Step response")
     ax.legend(fontsize=8)
-    ax.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    save_figure(fig, path, dpi=120)
 
 
 def true_frequency_response(omega: np.ndarray) -> np.ndarray:
@@ -347,9 +342,7 @@ def plot_bode(models: dict, path: Path, band=(0.26, 2.1), wave_frequency=None) -
     ax_phase.set_xlabel("angular frequency (rad/s)")
     ax_mag.set_title("Bode: identified vs true (shaded: JONSWAP band; dotted: regular wave)")
     ax_mag.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    save_figure(fig, path, dpi=120)
 
 
 def plot_validation(record: Record, models: dict, path: Path, window: float = 300.0) -> None:
@@ -365,10 +358,7 @@ def plot_validation(record: Record, models: dict, path: Path, window: float = 30
     ax.set_ylabel("roll (deg)")
     ax.set_title(f"Validation ({record.name}, second half of the record)")
     ax.legend(fontsize=8)
-    ax.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    save_figure(fig, path, dpi=120)
 
 
 def plot_singular_values(records: list[Record], path: Path) -> None:
@@ -378,9 +368,7 @@ def plot_singular_values(records: list[Record], path: Path) -> None:
         order=2,
         ax=ax,
     )
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    save_figure(fig, path, dpi=120)
 
 
 # ---------------------------------------------------------------------------------------

@@ -35,6 +35,7 @@ from pydrake.systems.primitives import LogVectorOutput
 from tow_drake import sysid
 from tow_drake.animation import MeshcatRecorder
 from tow_drake.output import atomic_output_dir
+from tow_drake.plotting import save_figure
 from tow_drake.ship_roll import ShipParams, ShipRoll, roll_coefficients
 from tow_drake.tow_point import TowPoint, hold_reconstruction_filter
 from tow_drake.waves import IrregularSeaParams, JonswapParams, WaveField, WaveLoadSource
@@ -125,10 +126,7 @@ def plot_roll(data: dict, path: Path) -> None:
     ax.set_ylabel("roll (deg)")
     ax.set_title("Roll: identified discrete LTI model in a Drake Diagram vs the true model")
     ax.legend(fontsize=8)
-    ax.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    save_figure(fig, path, dpi=120)
 
 
 def plot_tow_point(data: dict, path: Path) -> None:
@@ -144,13 +142,9 @@ def plot_tow_point(data: dict, path: Path) -> None:
         axes[1, column].plot(data["t"], data["tow_point"][3 + index])
         axes[1, column].set_ylabel(f"velocity {labels[column].split()[0]} (m/s)")
         axes[1, column].set_xlabel("time (s)")
-    for ax in axes.flat:
-        ax.grid(alpha=0.3)
     axes[0, 0].legend(fontsize=8)
     fig.suptitle("Tow point on the lever arm (world NED)")
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    save_figure(fig, path, dpi=120)
 
 
 def write_animation(data: dict, ship: ShipParams, arm, axis_point, path: Path) -> None:
