@@ -15,21 +15,21 @@ Usage::
         [--output-dir output/bench_sysid/]
 """
 
-import argparse
 import json
 import os
 import sys
 import time
 import tracemalloc
-from pathlib import Path
 
 import _single_thread  # noqa: F401  (first: one thread per numerical library)
 import numpy as np
 
 from tow_drake import sysid
+from tow_drake.io.arguments import study_parser
 from tow_drake.io.results import atomic_output_dir
 from tow_drake.sea.ship_in_waves import NOISE_FRACTION, SAMPLE_PERIOD
 from tow_drake.sea.ship_roll import linear_state_space
+from tow_drake.sea.waves import JonswapParams, jonswap_spectrum
 
 ORDER = 10  # states, the issue's benchmark order
 
@@ -39,10 +39,7 @@ def make_data(num_samples: int, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
     rng = np.random.default_rng(seed)
     t = np.arange(num_samples) * SAMPLE_PERIOD
     omega = np.linspace(0.3, 1.2, 300)
-    peak = 0.52
-    sigma = np.where(omega <= peak, 0.07, 0.09)
-    spectrum = np.exp(-1.25 * (peak / omega) ** 4) / omega**5
-    spectrum *= 3.3 ** np.exp(-((omega - peak) ** 2) / (2 * sigma**2 * peak**2))
+    spectrum = jonswap_spectrum(omega, JonswapParams(peak_period=2.0 * np.pi / 0.52))
     amplitude = 4e8 * np.sqrt(spectrum / spectrum.max())
     phases = rng.uniform(0, 2 * np.pi, omega.size)
     u = np.zeros(num_samples)
@@ -131,9 +128,11 @@ def verdicts(rows: list[dict]) -> list[str]:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description="n4sid vs SIPPY (and nfoursid) benchmark")
-    parser.add_argument("--output-dir", type=Path, default=Path("output/bench_sysid"))
-    parser.add_argument("--quick", action="store_true", help="1,000 and 4,000 samples, 1 repeat")
+    parser = study_parser(
+        "n4sid vs SIPPY (and nfoursid) benchmark",
+        output_dir="output/bench_sysid",
+        quick="1,000 and 4,000 samples, 1 repeat",
+    )
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--no-nfoursid", action="store_true")
     parser.add_argument("--no-sippy", action="store_true")

@@ -27,12 +27,13 @@ import argparse
 import dataclasses
 import math
 import sys
-from pathlib import Path
+from collections.abc import Callable
 
 import numpy as np
 
 from tow_drake import AncfCable, CableParams, TowedBodyParams, WaterParams
-from tow_drake.io.arguments import positive_int
+from tow_drake.io.arguments import positive_int, study_parser
+from tow_drake.io.markdown import markdown_table
 from tow_drake.io.results import write_results
 
 SPEEDS = (0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0)  # (m/s)
@@ -136,42 +137,40 @@ def markdown(cases: list[dict], speeds, weights, elements: int) -> str:
         "",
     ]
     index = {(c["variant"], c["wet_weight_n"], c["speed_m_s"]): c for c in cases}
-    header = "| wet weight (N) | " + " | ".join(f"{u:g} m/s" for u in speeds) + " |"
-    rule = "|---:|" + "---:|" * len(speeds)
+    header = ["wet weight (N)", *(f"{u:g} m/s" for u in speeds)]
+
+    def table(variant: str, cell: Callable[[dict], str]) -> list[str]:
+        """Wet weight down, speed across: ``cell`` of each case of ``variant``."""
+        rows = [
+            [f"{weight:g}", *(cell(index[(variant, weight, speed)]) for speed in speeds)]
+            for weight in weights
+        ]
+        return markdown_table(header, rows)
+
     for variant in VARIANTS:
-        lines += [f"## {variant}", "", header, rule]
-        for weight in weights:
-            cells = []
-            for speed in speeds:
-                depth = index[(variant, weight, speed)]["end_depth_m"]
-                if depth is None:
-                    cells.append("fail")
-                elif reaches_target(depth):
-                    cells.append(f"**{depth:.1f}**")
-                else:
-                    cells.append(f"{depth:.1f}")
-            lines.append(f"| {weight:g} | " + " | ".join(cells) + " |")
-        lines.append("")
-    lines += [
-        "## Tow-point tension (kN), depressor",
-        "",
-        header,
-        rule,
-    ]
-    for weight in weights:
-        cells = []
-        for speed in speeds:
-            tension = index[("depressor", weight, speed)]["tow_tension_n"]
-            cells.append("fail" if tension is None else f"{tension / 1e3:.1f}")
-        lines.append(f"| {weight:g} | " + " | ".join(cells) + " |")
-    lines.append("")
+        lines += [f"## {variant}", "", *table(variant, depth_cell), ""]
+    lines += ["## Tow-point tension (kN), depressor", "", *table("depressor", tension_cell), ""]
     return "\n".join(lines)
 
 
+def depth_cell(case: dict) -> str:
+    """The end depth of ``case`` (m), bold within :data:`TARGET_DEPTH`; ``fail`` if failed."""
+    depth = case["end_depth_m"]
+    if depth is None:
+        return "fail"
+    return f"**{depth:.1f}**" if reaches_target(depth) else f"{depth:.1f}"
+
+
+def tension_cell(case: dict) -> str:
+    """The tow-point tension of ``case`` (kN); ``fail`` if its solve failed."""
+    tension = case["tow_tension_n"]
+    return "fail" if tension is None else f"{tension / 1e3:.1f}"
+
+
 def parse_arguments(argv: list[str] | None) -> argparse.Namespace:
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--output-dir", type=Path, default=Path("output/deep_tow"))
-    parser.add_argument("--quick", action="store_true", help="coarse grid, 8 elements")
+    parser = study_parser(
+        __doc__.split("\n\n")[0], output_dir="output/deep_tow", quick="coarse grid, 8 elements"
+    )
     parser.add_argument(
         "--elements", type=positive_int, default=None, help="cable elements (default 20)"
     )

@@ -23,7 +23,8 @@ from pathlib import Path
 
 import numpy as np
 
-from tow_drake.io.arguments import positive_int
+from tow_drake.io.arguments import positive_int, study_parser
+from tow_drake.io.markdown import markdown_table
 from tow_drake.io.results import write_results
 from tow_drake.scenarios import solve_statics
 from tow_drake.sweeps import SweepSpec, apply_overrides
@@ -108,24 +109,25 @@ def plot_map(path: Path, speeds, lengths, depth: np.ndarray, tension: np.ndarray
 def markdown(speeds, lengths, depth: np.ndarray, tension: np.ndarray, elements: int) -> str:
     """The two maps as Markdown tables (rows: cable length, columns: tow speed)."""
     lines = [f"# Steady straight tow over speed and cable length ({elements} elements)", ""]
+    header = ["length (m)", *(f"{s:g} m/s" for s in speeds)]
     for title, values, fmt in (
         ("Towfish steady depth (m)", depth, "{:.1f}"),
         ("Tension at the tow point (N)", tension, "{:.0f}"),
     ):
-        lines += [f"## {title}", ""]
-        lines.append("| length (m) | " + " | ".join(f"{s:g} m/s" for s in speeds) + " |")
-        lines.append("| ---: |" + " ---: |" * len(speeds))
-        for i, length in enumerate(lengths):
-            cells = ["-" if np.isnan(v) else fmt.format(v) for v in values[i]]
-            lines.append(f"| {length:g} | " + " | ".join(cells) + " |")
-        lines.append("")
+        rows = [
+            [f"{length:g}", *("-" if np.isnan(v) else fmt.format(v) for v in values[i])]
+            for i, length in enumerate(lengths)
+        ]
+        lines += [f"## {title}", "", *markdown_table(header, rows), ""]
     return "\n".join(lines)
 
 
 def parse_arguments(argv: list[str] | None) -> argparse.Namespace:
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--output-dir", type=Path, default=Path("output/speed_length_map"))
-    parser.add_argument("--quick", action="store_true", help="the sweep file's grid on 10 elements")
+    parser = study_parser(
+        __doc__.split("\n\n")[0],
+        output_dir="output/speed_length_map",
+        quick="the sweep file's grid on 10 elements",
+    )
     parser.add_argument("--sweep", type=Path, default=SWEEP, help="sweep file of the base")
     parser.add_argument("--num-elements", type=positive_int, default=None, help="ANCF elements")
     return parser.parse_args(argv)

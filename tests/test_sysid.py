@@ -13,6 +13,7 @@ from pydrake.trajectories import PiecewisePolynomial
 
 from tow_drake import sysid
 from tow_drake.sea.ship_in_waves import NOISE_FRACTION, SAMPLE_PERIOD
+from tow_drake.sea.waves import JonswapParams, jonswap_spectrum
 from tow_drake.sysid.prediction_error import BlockDiagonalModel, block_jacobian
 
 ROLL_NATURAL_FREQUENCY = 0.6032  # rad/s, the LNG carrier's linear roll model
@@ -40,13 +41,10 @@ def broadband_input(num_samples: int, rng: np.random.Generator) -> np.ndarray:
 
 
 def wave_like_input(num_samples: int, rng: np.random.Generator) -> np.ndarray:
-    """Sum of 200 random-phase sinusoids with a JONSWAP-like shape in 0.3-1.2 rad/s."""
+    """Sum of 200 random-phase sinusoids with a JONSWAP shape (peak 0.55 rad/s) in 0.3-1.2 rad/s."""
     t = np.arange(num_samples) * SAMPLE_PERIOD
     omega = np.linspace(0.3, 1.2, 200)
-    peak = 0.55
-    sigma = np.where(omega <= peak, 0.07, 0.09)
-    shape = np.exp(-1.25 * (peak / omega) ** 4) / omega**5
-    shape *= 3.3 ** np.exp(-((omega - peak) ** 2) / (2.0 * sigma**2 * peak**2))
+    shape = jonswap_spectrum(omega, JonswapParams(peak_period=2.0 * np.pi / 0.55))
     amplitude = np.sqrt(shape / shape.max())
     phases = rng.uniform(0.0, 2.0 * np.pi, omega.size)
     return (amplitude * np.cos(np.outer(t, omega) + phases)).sum(axis=1) / 10.0

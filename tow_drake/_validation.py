@@ -9,9 +9,11 @@ from __future__ import annotations
 import dataclasses
 import math
 from collections.abc import Sequence
-from typing import Any
+from typing import Any, TypeVar
 
 import numpy as np
+
+InstanceType = TypeVar("InstanceType")
 
 
 def require_finite(name: str, value: float, unit: str = "") -> float:
@@ -65,6 +67,20 @@ def require_vector(name: str, value: Sequence[float], size: int, unit: str = "")
     if not np.all(np.isfinite(array)):
         raise ValueError(f"{name} must be finite [{unit}], got {value!r}")
     return array
+
+
+def require_instance(
+    name: str, value: Any, kind: type[InstanceType], *, default: bool = False
+) -> InstanceType:
+    """Return ``value``, or raise unless it is a ``kind`` (a parameter class, say).
+
+    With ``default``, None gives ``kind()``: the class's defaults.
+    """
+    if value is None and default:
+        return kind()
+    if not isinstance(value, kind):
+        raise ValueError(f"{name} must be {kind.__name__}, got {type(value).__name__}")
+    return value
 
 
 def require_non_positive(name: str, value: float, unit: str = "") -> float:
@@ -150,3 +166,16 @@ def validate_fields(instance: object) -> None:
         else:
             number = _CHECKS[check](name, value, unit)
         setattr(instance, entry.name, number)
+
+
+class Validated:
+    """Base of the parameter dataclasses: checks their fields when an instance is made.
+
+    A dataclass deriving from it runs :func:`validate_fields` in ``__post_init__``, so that
+    every field declared by :func:`checked` (or :func:`positive`, :func:`in_range`, ...) is
+    checked and converted. A class that checks more extends ``__post_init__`` and calls
+    ``super().__post_init__()`` first.
+    """
+
+    def __post_init__(self) -> None:
+        validate_fields(self)

@@ -120,6 +120,7 @@ class ContinuousAncfCable(AncfCable):
         Returns
         -------
         A : ndarray, shape (2 N, 2 N)
+            (1/s, 1/s^2 on the velocity rows' position columns).
         B : ndarray, shape (2 N, 12)
         """
         a_matrix, b_matrix, _, _ = self._linear_model(context, with_end_forces=False)
@@ -144,17 +145,12 @@ class ContinuousAncfCable(AncfCable):
         - a free end: zero rows.
 
         As in :meth:`linearize`, ``dM/dq a`` is dropped (exact at a static state, a = 0).
-
-        Parameters
-        ----------
-        context : Context
-            This system's context (continuous mode; pinned ends' inputs fixed or connected).
+        Same parameter ``context`` as :meth:`linearize`.
 
         Returns
         -------
-        A : ndarray, shape (2 N, 2 N)
-            (1/s, 1/s^2 on the velocity rows' position columns).
-        B : ndarray, shape (2 N, 12)
+        A, B : ndarray
+            Those of :meth:`linearize`.
         C : ndarray, shape (6, 2 N)
             (N/m on positions, N s/m on velocities).
         D : ndarray, shape (6, 12)

@@ -25,23 +25,23 @@ from pydrake.autodiffutils import AutoDiffXd
 from pydrake.systems.framework import BasicVector_, LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
-from tow_drake._validation import in_range, non_negative, validate_fields
+from tow_drake._validation import non_negative
+from tow_drake.control.gains import DepthAndSpeedGains
 from tow_drake.control.trim import ControllerTrim
+from tow_drake.ports import declare_state_and_reference_inputs
 from tow_drake.signals import AutopilotReference, VehicleState
 
 
 @dataclass
-class AutopilotGains:
+class AutopilotGains(DepthAndSpeedGains):
     """Gains of :class:`PdAutopilot` (SI; angles in rad).
+
+    The depth and speed loops' ``depth`` (k_z), ``depth_integral`` (k_zi),
+    ``max_pitch_command`` (theta_max), ``speed`` (k_u) and ``speed_integral`` (k_i) are
+    those of :class:`~tow_drake.control.gains.DepthAndSpeedGains`, with its defaults.
 
     Attributes
     ----------
-    depth : float
-        k_z, pitch command per metre of depth error (rad/m). Default 0.08.
-    depth_integral : float
-        k_zi (rad/(m s)). Default 0.004.
-    max_pitch_command : float
-        theta_max (rad). Default 0.26 (15 deg).
     pitch : float
         k_theta (-). Default 2.0.
     pitch_rate : float
@@ -50,24 +50,12 @@ class AutopilotGains:
         k_psi (-). Default 1.5.
     yaw_rate : float
         k_r (s). Default 3.0.
-    speed : float
-        k_u (N s/m). Default 2000.
-    speed_integral : float
-        k_i (N/m). Default 200.
     """
 
-    depth: float = non_negative(0.08, "rad/m")
-    depth_integral: float = non_negative(0.004, "rad/(m s)")
-    max_pitch_command: float = in_range(0.26, 0.0, 1.2, "rad")
     pitch: float = non_negative(2.0)
     pitch_rate: float = non_negative(2.0, "s")
     heading: float = non_negative(1.5)
     yaw_rate: float = non_negative(3.0, "s")
-    speed: float = non_negative(2000.0, "N s/m")
-    speed_integral: float = non_negative(200.0, "N/m")
-
-    def __post_init__(self) -> None:
-        validate_fields(self)
 
 
 def _wrap_angle(angle):
@@ -128,8 +116,7 @@ def PdAutopilot_(T):
             self.hull_drag = float(hull_drag)
             self.max_thrust = float(max_thrust)
             self.max_reverse_thrust = float(max_reverse_thrust)
-            self._state_input = self.DeclareVectorInputPort("vehicle_state", 12)
-            self._reference_input = self.DeclareVectorInputPort("reference", 3)
+            self._state_input, self._reference_input = declare_state_and_reference_inputs(self)
             # integrals of the depth error (m s) and, with a propeller, speed error (m)
             self.DeclareContinuousState(2 if has_propeller else 1)
             self.DeclareVectorOutputPort(

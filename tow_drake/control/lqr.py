@@ -70,10 +70,11 @@ from pydrake.autodiffutils import AutoDiffXd
 from pydrake.systems.framework import BasicVector_, LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
-from tow_drake._validation import positive, validate_fields
+from tow_drake._validation import Validated, positive, require_instance
 from tow_drake.control.trim import ControllerTrim
 from tow_drake.linearization.model import LinearModel
 from tow_drake.params import VehicleParams
+from tow_drake.ports import declare_state_and_reference_inputs
 from tow_drake.signals import AutopilotReference, VehicleState
 
 __all__ = [
@@ -100,7 +101,7 @@ RICCATI_TOLERANCE = 1e-6  # Riccati residual accepted, relative to the size of i
 
 
 @dataclass
-class LqrDesign:
+class LqrDesign(Validated):
     """Bryson's-rule weights of the towfish LQR: the acceptable value of each signal.
 
     Q = diag(1 / s_max^2) on the weighted signals (zero elsewhere), R = diag(1 /
@@ -142,9 +143,6 @@ class LqrDesign:
     rudder: float = positive(0.1745, "rad")
     elevator: float = positive(0.1745, "rad")
     max_depth_error: float = positive(1.5, "m")
-
-    def __post_init__(self) -> None:
-        validate_fields(self)
 
     @property
     def state_weights(self) -> np.ndarray:
@@ -445,23 +443,14 @@ def LqrController_(T):
             The towfish (its fin limit); it must have no propeller.
         """
 
-        def _construct(
-            self,
-            gains: TowfishLqrGains | None = None,
-            params: VehicleParams | None = None,
-            converter=None,
-        ):
+        def _construct(self, gains: TowfishLqrGains, params: VehicleParams, converter=None):
             LeafSystem_[T].__init__(self, converter)
-            if not isinstance(gains, TowfishLqrGains):
-                raise ValueError(f"gains must be TowfishLqrGains, got {type(gains).__name__}")
-            if not isinstance(params, VehicleParams):
-                raise ValueError(f"params must be VehicleParams, got {type(params).__name__}")
+            self.gains = require_instance("gains", gains, TowfishLqrGains)
+            self.params = require_instance("params", params, VehicleParams)
             if params.actuators.has_propeller:
                 raise ValueError("LqrController steers a towfish: params must have no propeller")
-            self.gains, self.params = gains, params
             self.max_fin_angle = params.actuators.max_fin_angle
-            self._state_input = self.DeclareVectorInputPort("vehicle_state", 12)
-            self._reference_input = self.DeclareVectorInputPort("reference", 3)
+            self._state_input, self._reference_input = declare_state_and_reference_inputs(self)
             self.DeclareContinuousState(2)
             default = np.concatenate([gains.trim_state, gains.trim_command])
             self._trim_index = self.DeclareNumericParameter(BasicVector_[T](default))

@@ -144,9 +144,11 @@ from pydrake.systems.framework import BasicVector_, LeafSystem_, ValueProducer
 from pydrake.systems.scalar_conversion import TemplateSystem
 from scipy.linalg import solve_continuous_lyapunov
 
-from tow_drake._validation import in_range, non_negative, positive, validate_fields
+from tow_drake._validation import non_negative, positive, require_instance, require_positive
+from tow_drake.control.gains import DepthAndSpeedGains, gains_for_vehicle
 from tow_drake.control.trim import ControllerTrim
 from tow_drake.params import VehicleParams, WaterParams
+from tow_drake.ports import declare_state_and_reference_inputs
 from tow_drake.signals import AutopilotReference, VehicleState
 
 __all__ = [
@@ -176,20 +178,19 @@ reference-model tracking error e = x_r - x (rad)."""
 
 
 @dataclass
-class NnGains:
+class NnGains(DepthAndSpeedGains):
     """Gains of :class:`NnAdaptiveController` (SI; angles in rad).
+
+    The depth and speed loops' ``depth`` (k_z), ``depth_integral`` (k_zi),
+    ``max_pitch_command`` (theta_max), ``speed`` (k_u) and ``speed_integral`` (k_ui) are
+    those of :class:`~tow_drake.control.gains.DepthAndSpeedGains`, with the default
+    depth_integral 0.001 rad/(m s) (a quarter of the PD autopilot's: the inverse leaves
+    little offset, and a larger integral overshoots a depth step).
 
     Attributes
     ----------
-    depth : float
-        k_z, pitch command per metre of depth error (rad/m). Default 0.08.
     depth_rate : float
         k_zd, pitch command per m/s of depth rate (rad s/m). Default 0.
-    depth_integral : float
-        k_zi (rad/(m s)). Default 0.001 (a quarter of the PD autopilot's: the inverse
-        leaves little offset, and a larger integral overshoots a depth step).
-    max_pitch_command : float
-        theta_max (rad). Default 0.26 (15 deg).
     pitch_frequency, heading_frequency : float
         omega_n of the pitch and heading reference models (rad/s). Default 0.8, 0.5.
     pitch_damping, heading_damping : float
@@ -204,20 +205,14 @@ class NnGains:
         kappa (-): the thesis's r = 20. Zero switches e-modification off.
     activation_potentials : tuple of 6 floats
         Slopes a_j of the hidden sigmoids (-): the thesis's [1, 2, 4, 8, 16, 32].
-    speed : float
-        k_u (N s/m). Default 2000.
-    speed_integral : float
-        k_ui (N/m). Default 200.
     adaptation : bool
         Train and use the network. False gives the linear law exactly. Default True.
     hedging : bool
         Pseudo-control hedging of the reference models. Default True.
     """
 
-    depth: float = non_negative(0.08, "rad/m")
-    depth_rate: float = non_negative(0.0, "rad s/m")
     depth_integral: float = non_negative(0.001, "rad/(m s)")
-    max_pitch_command: float = in_range(0.26, 0.0, 1.2, "rad")
+    depth_rate: float = non_negative(0.0, "rad s/m")
     pitch_frequency: float = positive(0.8, "rad/s")
     pitch_damping: float = positive(0.7)
     heading_frequency: float = positive(0.5, "rad/s")
@@ -228,13 +223,11 @@ class NnGains:
     learning_rate_v: float = non_negative(20.0)
     e_modification: float = non_negative(20.0)
     activation_potentials: tuple[float, ...] = field(default=ACTIVATION_POTENTIALS)
-    speed: float = non_negative(2000.0, "N s/m")
-    speed_integral: float = non_negative(200.0, "N/m")
     adaptation: bool = True
     hedging: bool = True
 
     def __post_init__(self) -> None:
-        validate_fields(self)
+        super().__post_init__()
         slopes = tuple(float(a) for a in self.activation_potentials)
         if len(slopes) != NUM_HIDDEN or not all(a > 0.0 and math.isfinite(a) for a in slopes):
             raise ValueError(
@@ -484,25 +477,12 @@ def NnAdaptiveController_(T):
             _models=None,
         ):
             LeafSystem_[T].__init__(self, converter)
-            self.params = VehicleParams() if params is None else params
-            self.water = WaterParams() if water is None else water
-            if not isinstance(self.params, VehicleParams):
-                raise ValueError(f"params must be VehicleParams, got {type(self.params)}")
-            if not isinstance(self.water, WaterParams):
-                raise ValueError(f"water must be WaterParams, got {type(self.water)}")
+            self.params = require_instance("params", params, VehicleParams, default=True)
+            self.water = require_instance("water", water, WaterParams, default=True)
             self.has_propeller = self.params.actuators.has_propeller
-            if gains is None:
-                gains = (
-                    NnGains.thesis_towing_vehicle()
-                    if self.has_propeller
-                    else NnGains.thesis_towfish()
-                )
-            if not isinstance(gains, NnGains):
-                raise ValueError(f"gains must be NnGains, got {type(gains)}")
-            self.gains = gains
-            if not (math.isfinite(speed) and speed > 0.0):
-                raise ValueError(f"speed must be in (0, inf) m/s, got {speed!r}")
-            self.speed = float(speed)
+            self.gains = gains_for_vehicle(gains, NnGains, self.has_propeller)
+            gains = self.gains
+            self.speed = require_positive("speed", speed, "m/s")
             self.depth = float(depth)
             self.tow_force = None if tow_force is None else np.asarray(tow_force, float).copy()
             if _models is None:
@@ -523,8 +503,7 @@ def NnAdaptiveController_(T):
             self.num_actuators = 3 if self.has_propeller else 2
             self._scalars = 8 if self.has_propeller else 7
             self.num_states = self._scalars + 2 * _NUM_NETWORK
-            self._state_input = self.DeclareVectorInputPort("vehicle_state", 12)
-            self._reference_input = self.DeclareVectorInputPort("reference", 3)
+            self._state_input, self._reference_input = declare_state_and_reference_inputs(self)
             self.DeclareContinuousState(BasicVector_[T](self.default_state()))
             size = self.num_states + self.num_actuators + len(NnAdaptation.get_fields())
             model = np.zeros(size, dtype=float if is_float else object)

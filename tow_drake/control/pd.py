@@ -85,9 +85,11 @@ from pydrake.autodiffutils import AutoDiffXd
 from pydrake.systems.framework import BasicVector_, LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
-from tow_drake._validation import in_range, non_negative, positive, validate_fields
+from tow_drake._validation import non_negative, positive, require_instance
+from tow_drake.control.gains import DepthAndSpeedGains, gains_for_vehicle
 from tow_drake.control.trim import ControllerTrim
 from tow_drake.params import VehicleParams, WaterParams
+from tow_drake.ports import declare_state_and_reference_inputs
 from tow_drake.signals import AutopilotReference, VehicleState
 from tow_drake.vehicles.dynamics import rigid_body_mass_matrix
 from tow_drake.vehicles.hull import HullModel
@@ -96,19 +98,18 @@ __all__ = ["PdController", "PdController_", "PdGains"]
 
 
 @dataclass
-class PdGains:
+class PdGains(DepthAndSpeedGains):
     """Gains of :class:`PdController` (SI; angles in rad); see the module docstring.
+
+    The depth and speed loops' ``depth`` (K_p), ``depth_integral`` (K_i),
+    ``max_pitch_command`` (theta_max), ``speed`` (k_u) and ``speed_integral`` (k_i) are
+    those of :class:`~tow_drake.control.gains.DepthAndSpeedGains`, with the defaults
+    depth 0.01 rad/m and depth_integral 0.0002 rad/(m s) (thesis Table 2).
 
     Attributes
     ----------
-    depth : float
-        K_p, pitch command per metre of depth error (rad/m). Default 0.01.
     depth_rate : float
         K_d, pitch command per m/s of depth rate (rad s/m). Default 0.005.
-    depth_integral : float
-        K_i (rad/(m s)). Default 0.0002.
-    max_pitch_command : float
-        theta_max (rad). Default 0.26 (15 deg).
     pitch_stiffness : float
         K_o,theta = omega^2 of the pitch loop (1/s^2). Default 4.
     pitch_damping : float
@@ -121,10 +122,6 @@ class PdGains:
         q_max, the largest pitch rate the inner loop asks for (rad/s). Default 0.05.
     max_yaw_rate : float
         r_max, the largest yaw rate the inner loop asks for (rad/s). Default 0.05.
-    speed : float
-        k_u (N s/m). Default 2000.
-    speed_integral : float
-        k_i (N/m). Default 200.
     min_schedule_speed : float
         u_min, the smallest speed the fin gains are scheduled on (m/s). Default 0.5.
 
@@ -132,21 +129,15 @@ class PdGains:
     """
 
     depth: float = non_negative(0.01, "rad/m")
-    depth_rate: float = non_negative(0.005, "rad s/m")
     depth_integral: float = non_negative(0.0002, "rad/(m s)")
-    max_pitch_command: float = in_range(0.26, 0.0, 1.2, "rad")
+    depth_rate: float = non_negative(0.005, "rad s/m")
     pitch_stiffness: float = non_negative(4.0, "1/s^2")
     pitch_damping: float = positive(2.8, "1/s")
     yaw_stiffness: float = non_negative(4.0, "1/s^2")
     yaw_damping: float = positive(2.8, "1/s")
     max_pitch_rate: float = positive(0.05, "rad/s")
     max_yaw_rate: float = positive(0.05, "rad/s")
-    speed: float = non_negative(2000.0, "N s/m")
-    speed_integral: float = non_negative(200.0, "N/m")
     min_schedule_speed: float = positive(0.5, "m/s")
-
-    def __post_init__(self) -> None:
-        validate_fields(self)
 
     @classmethod
     def thesis_towing_vehicle(cls) -> "PdGains":
@@ -210,21 +201,11 @@ def PdController_(T):
             converter=None,
         ):
             LeafSystem_[T].__init__(self, converter)
-            if not isinstance(params, VehicleParams):
-                raise ValueError(f"params must be VehicleParams, got {type(params).__name__}")
-            water = WaterParams() if water is None else water
-            if not isinstance(water, WaterParams):
-                raise ValueError(f"water must be WaterParams, got {type(water).__name__}")
+            params = require_instance("params", params, VehicleParams)
+            water = require_instance("water", water, WaterParams, default=True)
             actuators = params.actuators
             self.has_propeller = actuators.has_propeller
-            if gains is None:
-                gains = (
-                    PdGains.thesis_towing_vehicle()
-                    if self.has_propeller
-                    else PdGains.thesis_towfish()
-                )
-            if not isinstance(gains, PdGains):
-                raise ValueError(f"gains must be PdGains, got {type(gains).__name__}")
+            gains = gains_for_vehicle(gains, PdGains, self.has_propeller)
             self.gains, self.params, self.water = gains, params, water
             hull = HullModel.from_params(params, water)
             inverse_mass = np.linalg.inv(rigid_body_mass_matrix(params) + hull.added_mass)
@@ -238,8 +219,7 @@ def PdController_(T):
             self.max_thrust = actuators.max_thrust
             self.max_reverse_thrust = actuators.max_reverse_thrust
 
-            self._state_input = self.DeclareVectorInputPort("vehicle_state", 12)
-            self._reference_input = self.DeclareVectorInputPort("reference", 3)
+            self._state_input, self._reference_input = declare_state_and_reference_inputs(self)
             self.DeclareContinuousState(2 if self.has_propeller else 1)
             self.DeclareVectorOutputPort(
                 "actuator_command", 3 if self.has_propeller else 2, self._calc_command

@@ -54,7 +54,8 @@ from pydrake.math import atan
 from pydrake.systems.framework import BasicVector_, EventStatus, LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
-from tow_drake._validation import non_negative, positive, validate_fields
+from tow_drake._validation import Validated, non_negative, positive, require_instance
+from tow_drake.ports import declare_state_and_reference_inputs
 from tow_drake.signals import AutopilotReference, VehicleState
 
 __all__ = ["SWITCHING_MODES", "LosGuidance", "LosGuidance_", "LosParams"]
@@ -65,7 +66,7 @@ _MIN_SEGMENT_LENGTH = 1e-6  # m: closer consecutive waypoints count as repeated
 
 
 @dataclass
-class LosParams:
+class LosParams(Validated):
     """Parameters of :class:`LosGuidance`.
 
     Attributes
@@ -90,7 +91,7 @@ class LosParams:
     switching: str = "circle"
 
     def __post_init__(self) -> None:
-        validate_fields(self)
+        super().__post_init__()
         points = np.asarray(self.waypoints, dtype=float)
         if points.ndim != 2 or points.shape[1] != 2 or points.shape[0] < 2:
             raise ValueError(
@@ -187,9 +188,7 @@ def LosGuidance_(T):
             converter=None,
         ):
             LeafSystem_[T].__init__(self, converter)
-            self.params = LosParams() if params is None else params
-            if not isinstance(self.params, LosParams):
-                raise ValueError(f"params must be LosParams, got {type(self.params).__name__}")
+            self.params = require_instance("params", params, LosParams, default=True)
             count = self.params.num_segments
             if fixed_segment is not None and (
                 int(fixed_segment) != fixed_segment or not 0 <= fixed_segment < count
@@ -206,8 +205,7 @@ def LosGuidance_(T):
             self._angles = np.arctan2(delta[:, 1], delta[:, 0])
             self.has_integral = self.params.integral_gain > 0.0
 
-            self._state_input = self.DeclareVectorInputPort("vehicle_state", 12)
-            self._reference_input = self.DeclareVectorInputPort("reference", 3)
+            self._state_input, self._reference_input = declare_state_and_reference_inputs(self)
             if self.has_integral:
                 self.DeclareContinuousState(1)
             if self.fixed_segment is None:

@@ -1,8 +1,9 @@
 """Command-line arguments shared by the scripts in ``diagrams/`` and ``analysis/``.
 
-Every run script takes ``--duration`` (s), ``--output-dir`` and ``--no-animation``; a bad
-value stops with argparse's usage message naming the flag and the accepted range, before
-anything runs or is written.
+Every run script takes ``--duration`` (s), ``--output-dir`` and ``--no-animation``
+(:func:`run_parser`); every study or benchmark script ``--output-dir`` and ``--quick``
+(:func:`study_parser`). A bad value stops with argparse's usage message naming the flag
+and the accepted range, before anything runs or is written.
 """
 
 import argparse
@@ -52,4 +53,24 @@ def run_parser(
     )
     parser.add_argument("--output-dir", type=Path, default=Path(output_dir), help="results folder")
     parser.add_argument("--no-animation", action="store_true", help="skip the Meshcat HTML")
+    return parser
+
+
+def study_parser(
+    description: str, *, output_dir: str, quick: str, output_help: str = "results folder"
+) -> argparse.ArgumentParser:
+    """A parser with ``--output-dir`` and ``--quick`` (a short run for a smoke test).
+
+    ``description`` and ``output_dir`` are those of :func:`run_parser`.
+
+    Parameters
+    ----------
+    quick : str
+        What ``--quick`` does, for ``--help``.
+    output_help : str
+        What the results folder holds, for ``--help``.
+    """
+    parser = argparse.ArgumentParser(description=description)
+    parser.add_argument("--output-dir", type=Path, default=Path(output_dir), help=output_help)
+    parser.add_argument("--quick", action="store_true", help=quick)
     return parser

@@ -3,9 +3,10 @@
 import argparse
 import time
 from collections.abc import Callable
-from pathlib import Path
 
 import numpy as np
+
+from tow_drake.io.arguments import study_parser
 
 
 def best_time(function: Callable[[], object], calls: int, repeats: int) -> float:
@@ -26,9 +27,9 @@ def bench_parser(description: str, output_dir: str, writes: str) -> argparse.Arg
 
     ``writes`` names what the script writes there, for ``--help``.
     """
-    parser = argparse.ArgumentParser(description=description)
-    parser.add_argument(
-        "--output-dir", type=Path, default=Path(output_dir), help=f"where to write {writes}"
+    return study_parser(
+        description,
+        output_dir=output_dir,
+        quick="few calls, for a smoke test",
+        output_help=f"where to write {writes}",
     )
-    parser.add_argument("--quick", action="store_true", help="few calls, for a smoke test")
-    return parser

@@ -9,17 +9,17 @@ from dataclasses import dataclass
 import numpy as np
 
 from tow_drake._validation import (
+    Validated,
     in_range,
     non_negative,
     positive,
     require_non_negative,
-    validate_fields,
 )
 from tow_drake.params.water import WaterParams
 
 
 @dataclass
-class TowedBodyParams:
+class TowedBodyParams(Validated):
     """A towed point body: a clump weight, or a depressor with a wing that pulls down.
 
     The body translates only; its orientation is quasi-static, its axis along the flow
@@ -90,9 +90,6 @@ class TowedBodyParams:
     wing_area: float = non_negative(0.0, "m^2")
     lift_coefficient: float = in_range(0.0, 0.0, 3.0)
     wing_drag_coefficient: float = non_negative(0.0)
-
-    def __post_init__(self) -> None:
-        validate_fields(self)
 
     @classmethod
     def reference_end_body(cls, water: WaterParams | None = None) -> "TowedBodyParams":
@@ -214,13 +211,7 @@ class TowedBodyParams:
 
         with ``dw/du = [[-u_z, 0, -u_x], [0, -u_z, -u_y], [2 u_x, 2 u_y, 0]]``. The drag
         part is symmetric, the lift part is not. At zero flow the derivative is zero.
-
-        Parameters
-        ----------
-        velocity, current : ndarray, shape (3,)
-            Body velocity and current velocity, world NED (m/s).
-        water : WaterParams
-            The water (density, gravity).
+        Same parameters as :meth:`hydrostatic_and_drag_force`.
 
         Returns
         -------

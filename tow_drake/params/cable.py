@@ -7,17 +7,17 @@ import math
 from dataclasses import dataclass
 
 from tow_drake._validation import (
+    Validated,
     checked,
     finite,
     non_negative,
     positive,
-    validate_fields,
 )
 from tow_drake.params.water import WaterParams
 
 
 @dataclass
-class CableParams:
+class CableParams(Validated):
     """A uniform tow cable.
 
     Attributes
@@ -58,9 +58,6 @@ class CableParams:
     axial_damping_ratio: float = non_negative(0.0)
     bending_damping_ratio: float = non_negative(0.0)
 
-    def __post_init__(self) -> None:
-        validate_fields(self)
-
     @property
     def area(self) -> float:
         """Cross-section area A = pi d^2 / 4 (m^2)."""
@@ -93,7 +90,7 @@ class CableParams:
 
 
 @dataclass
-class LineType:
+class LineType(Validated):
     """A tow cable as line-type data (what a cable data sheet gives) rather than material.
 
     Attributes
@@ -126,9 +123,6 @@ class LineType:
     normal_drag_coefficient: float = non_negative(1.5)
     tangential_drag_coefficient: float = non_negative(0.01)
     added_mass_coefficient: float = non_negative(1.0)
-
-    def __post_init__(self) -> None:
-        validate_fields(self)
 
     def to_cable_params(self, water: WaterParams) -> CableParams:
         """The same cable as :class:`CableParams` in ``water``.

@@ -7,6 +7,7 @@ import dataclasses
 from dataclasses import dataclass, field
 
 from tow_drake._validation import (
+    Validated,
     checked,
     finite,
     in_range,
@@ -14,12 +15,11 @@ from tow_drake._validation import (
     positive,
     require_positive,
     require_vector,
-    validate_fields,
 )
 
 
 @dataclass
-class HullCoefficients:
+class HullCoefficients(Validated):
     """Hydrodynamic data of a reference hull, scaled to each vehicle by the prime system.
 
     The defaults are the REMUS 100 AUV of Prestero (2001, MIT MS thesis, Tables 2.1, 4.x)
@@ -112,9 +112,6 @@ class HullCoefficients:
     N_rdot: float = checked(-4.88, "non_positive", "kg m^2")
     K_pp: float = checked(-0.130, "non_positive", "kg m^2")  # Hall & Anstee 2011
 
-    def __post_init__(self) -> None:
-        validate_fields(self)
-
     HYDRODYNAMIC_FIELDS = (
         "surge_drag_coefficient",
         "crossflow_drag_coefficient",
@@ -146,7 +143,7 @@ class HullCoefficients:
 
 
 @dataclass
-class ActuatorParams:
+class ActuatorParams(Validated):
     """Propeller and control fins of a vehicle, in physical units.
 
     The fin pairs (a rudder pair for yaw, a stern-plane or elevator pair for pitch) sit
@@ -181,9 +178,6 @@ class ActuatorParams:
     max_fin_angle: float = in_range(0.4363, 0.0, 1.0, "rad")
     max_fin_rate: float = positive(0.3491, "rad/s")
     fin_time_constant: float = positive(0.1, "s")
-
-    def __post_init__(self) -> None:
-        validate_fields(self)
 
 
 @dataclass
@@ -293,13 +287,6 @@ class VehicleParams:
         The thesis gives no displacement: 0.3856 m^3 makes it 5 % heavy in sea water
         (wet weight 204 N), so that it sinks when the cable slackens. The tow point is on
         the back, 0.33 m ahead of the centre of mass, so the cable pull is stabilising.
+        These are the class's defaults.
         """
-        return cls(
-            length=3.3,
-            mass=416.0,
-            inertia=[28.64, 286.35, 301.47],
-            center_of_mass=[1.0, 0.0, 0.12],
-            displaced_volume=0.3856,
-            tow_point=[1.33, 0.0, -0.24],
-            actuators=ActuatorParams(has_propeller=False),
-        )
+        return cls()

@@ -67,6 +67,7 @@ r           effective wave-slope coefficient                -
 ==========  ==============================================  ===========
 """
 
+import dataclasses
 import itertools
 import math
 from dataclasses import dataclass, field
@@ -75,7 +76,12 @@ import numpy as np
 from numpy.typing import ArrayLike
 from pydrake.systems.framework import BasicVector, LeafSystem
 
-from tow_drake._validation import require_finite, require_in_range, require_positive
+from tow_drake._validation import (
+    require_finite,
+    require_in_range,
+    require_non_negative,
+    require_positive,
+)
 from tow_drake.params import GRAVITY, WaterParams
 from tow_drake.sea.ship_roll import ShipParams, ship_and_water
 
@@ -174,7 +180,8 @@ class JonswapParams:
     Attributes
     ----------
     significant_height : float
-        Hs = 4 sqrt(m0) (m), in (0, inf). Default 5.5 (the thesis's wave height).
+        Hs = 4 sqrt(m0) (m), in [0, inf); 0 is a calm sea (every component of zero
+        amplitude). Default 5.5 (the thesis's wave height).
     peak_period : float
         Tp (s), in (0, inf). Default 12.0.
     peak_enhancement : float
@@ -187,7 +194,7 @@ class JonswapParams:
     peak_enhancement: float = 3.3
 
     def __post_init__(self) -> None:
-        self.significant_height = require_positive(
+        self.significant_height = require_non_negative(
             "JonswapParams.significant_height", self.significant_height, "m"
         )
         self.peak_period = require_positive("JonswapParams.peak_period", self.peak_period, "s")
@@ -350,14 +357,12 @@ class WaveField:
         """The single component of a regular wave (default: the thesis's Table 1)."""
         params = RegularWaveParams() if params is None else params
         gravity = _gravity(water)
-        return cls(
-            amplitudes=np.array([params.amplitude]),
-            frequencies=np.array([params.frequency(gravity)]),
-            wavenumbers=np.array([params.wavenumber]),
-            phases=np.array([params.phase]),
+        return cls._deep_water(
+            amplitudes=[params.amplitude],
+            frequencies=[params.frequency(gravity)],
+            phases=[params.phase],
             direction=params.direction,
-            bin_widths=np.zeros(1),
-            record_length_limit=math.inf,
+            gravity=gravity,
         )
 
     @classmethod
@@ -366,7 +371,6 @@ class WaveField:
     ) -> "WaveField":
         """Random-phase components of a JONSWAP sea (see the module docstring)."""
         params = IrregularSeaParams() if params is None else params
-        gravity = _gravity(water)
         spectrum = params.spectrum
         omega_p = spectrum.peak_frequency
         low = params.min_frequency_ratio * omega_p
@@ -385,24 +389,68 @@ class WaveField:
             from scipy.integrate import cumulative_trapezoid
 
             grid = np.linspace(low, high, max(20_000, 40 * n))
-            cumulative = cumulative_trapezoid(jonswap_spectrum(grid, spectrum), grid, initial=0.0)
+            # a calm sea (Hs = 0) is partitioned as the sea of Hs = 1 m, its amplitudes zero
+            partitioned = spectrum
+            if spectrum.significant_height == 0.0:
+                partitioned = dataclasses.replace(spectrum, significant_height=1.0)
+            density = jonswap_spectrum(grid, partitioned)
+            cumulative = cumulative_trapezoid(density, grid, initial=0.0)
             variance = cumulative[-1]
             edges = np.interp(np.linspace(0.0, variance, n + 1), cumulative, grid)
             frequencies = np.interp((np.arange(n) + 0.5) * variance / n, cumulative, grid)
             widths = np.diff(edges)
             amplitudes = np.full(n, math.sqrt(2.0 * variance / n))
+            if partitioned is not spectrum:
+                amplitudes = np.zeros(n)
             peak_bin = min(int(np.searchsorted(edges, omega_p)) - 1, n - 1)
             limit = 2.0 * math.pi / widths[max(peak_bin, 0)]
         rng = np.random.default_rng(params.seed)
-        phases = rng.uniform(0.0, 2.0 * math.pi, n)
-        return cls(
+        return cls._deep_water(
             amplitudes=amplitudes,
             frequencies=frequencies,
-            wavenumbers=deep_water_wavenumber(frequencies, gravity),
-            phases=phases,
+            phases=rng.uniform(0.0, 2.0 * math.pi, n),
             direction=params.direction,
+            gravity=_gravity(water),
             bin_widths=widths,
-            record_length_limit=float(limit),
+            record_length_limit=limit,
+        )
+
+    @classmethod
+    def _deep_water(
+        cls,
+        amplitudes: ArrayLike,
+        frequencies: ArrayLike,
+        phases: ArrayLike,
+        direction: float,
+        gravity: float,
+        bin_widths: ArrayLike | None = None,
+        record_length_limit: float = math.inf,
+    ) -> "WaveField":
+        """Components on the deep-water dispersion relation, k_i = omega_i^2 / g.
+
+        Parameters
+        ----------
+        amplitudes, frequencies, phases : array_like, shape (n,)
+            a (m), omega (rad/s), eps (rad).
+        direction : float
+            mu (rad).
+        gravity : float
+            g (m/s^2).
+        bin_widths : array_like, shape (n,), optional
+            d omega of each component (rad/s). Default zero (discrete components).
+        record_length_limit : float
+            Record length the frequency sampling is good for (s). Default inf.
+        """
+        frequencies = np.asarray(frequencies, dtype=float)
+        widths = np.zeros(frequencies.size) if bin_widths is None else bin_widths
+        return cls(
+            amplitudes=np.asarray(amplitudes, dtype=float),
+            frequencies=frequencies,
+            wavenumbers=deep_water_wavenumber(frequencies, gravity),
+            phases=np.asarray(phases, dtype=float),
+            direction=direction,
+            bin_widths=np.asarray(widths, dtype=float),
+            record_length_limit=float(record_length_limit),
         )
 
     @property
