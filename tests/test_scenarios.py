@@ -72,7 +72,7 @@ def test_yaml_round_trip_of_a_scenario_with_every_choice(tmp_path):
     ("text", "message"),
     [
         ("duraton: 5.0", "unknown to the schema"),
-        ("towing_end: boat", r"Scenario.towing_end must be one of \('vehicle', 'track'\)"),
+        ("towing_end: boat", r"Scenario.towing_end must be one of \('vehicle', 'track', 'ship'\)"),
         ("towed_body: kite", "Scenario.towed_body must be one of"),
         (
             "towing_controller: mpc",

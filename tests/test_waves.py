@@ -229,7 +229,6 @@ def test_yaml_loading():
 
 
 BAD_INPUTS = {
-    "hs_zero": (JonswapParams, {"significant_height": 0.0}, "significant_height"),
     "hs_negative": (JonswapParams, {"significant_height": -1.0}, "significant_height"),
     "tp_zero": (JonswapParams, {"peak_period": 0.0}, "peak_period"),
     "tp_nan": (JonswapParams, {"peak_period": float("nan")}, "peak_period"),
@@ -313,3 +312,18 @@ def test_single_load_rows_equal_the_load_vector():
     for index in range(3):
         np.testing.assert_allclose(loads.load(times, index), all_loads[:, index], rtol=1e-13)
     assert loads.load(3.0, 1) == pytest.approx(loads.loads(3.0)[1], rel=1e-13)
+
+
+@pytest.mark.parametrize("spacing", ["equal_area", "equal_spacing"])
+def test_a_calm_sea_has_the_components_of_a_sea_and_no_amplitude(spacing):
+    def field(height):
+        spectrum = JonswapParams(significant_height=height, peak_period=10.0)
+        return WaveField.irregular(
+            IrregularSeaParams(spectrum=spectrum, frequency_spacing=spacing, seed=3)
+        )
+
+    calm, sea = field(0.0), field(1.0)
+    assert not np.any(calm.amplitudes) and calm.variance == 0.0
+    np.testing.assert_array_equal(calm.frequencies, sea.frequencies)
+    np.testing.assert_array_equal(calm.phases, sea.phases)
+    assert not np.any(calm.elevation(np.linspace(0.0, 100.0, 11)))

@@ -3,9 +3,11 @@
 A :class:`Scenario` is a typed dataclass of the parameter dataclasses, loadable from YAML
 with Drake's ``pydrake.common.yaml`` (unknown keys rejected, every value validated). Its
 manoeuvre is a set of command :class:`Schedule` s (heading, speed, towfish depth change
-against time); its parts are chosen by name: the towing end (a 6-DOF vehicle or a
-prescribed track), the towed body (the 6-DOF towfish or a clump weight), and each
-vehicle's controller from the registry of :mod:`tow_drake.scenarios.controllers`.
+against time); its parts are chosen by name: the towing end (a 6-DOF vehicle, a
+prescribed track, or a ship heaving, rolling and pitching in a seaway), the towed body
+(the 6-DOF towfish or a clump weight), and each vehicle's controller from the registry of
+:mod:`tow_drake.scenarios.controllers`. A JONSWAP sea (``sea``) moves the towing ship (or
+the towing vehicle), by its true wave-response model or by one identified from data.
 
 Units: SI; angles in rad, also in YAML files.
 """
@@ -20,7 +22,13 @@ from pathlib import Path
 import numpy as np
 from pydrake.trajectories import PiecewisePolynomial
 
-from tow_drake._validation import in_range, non_negative, positive, validate_fields
+from tow_drake._validation import (
+    in_range,
+    non_negative,
+    positive,
+    require_vector,
+    validate_fields,
+)
 from tow_drake.control import AutopilotGains, LqrDesign, NnGains, PdGains
 from tow_drake.guidance import LosParams
 from tow_drake.params import (
@@ -31,10 +39,14 @@ from tow_drake.params import (
     WaterParams,
     load_params,
 )
+from tow_drake.sea.ship_motion import center_of_gravity_depth
+from tow_drake.sea.ship_roll import ShipParams
+from tow_drake.sea.waves import IrregularSeaParams
 from tow_drake.vehicles.prescribed_track import TrackParams
 
 INTERPOLATIONS = ("linear", "step")
-TOWING_ENDS = ("vehicle", "track")
+TOWING_ENDS = ("vehicle", "track", "ship")
+WAVE_RESPONSES = ("true", "identified")
 TOWED_BODIES = ("towfish", "clump_weight", "depressor")
 INTEGRATORS = ("runge_kutta2", "runge_kutta3")
 TIES = ("implicit", "explicit")
@@ -148,7 +160,9 @@ class Scenario:
         unless ``speed`` is given. Default 2.
     towing_depth : float
         Depth of the towing vehicle's command, or of a prescribed track's tow point (m).
-        Default 3: just below the surface.
+        Default 3: just below the surface. Unused with ``towing_end: ship`` (the ship's
+        reference point is its centre of gravity, d - KG below the surface, and its tow
+        point ``ship_lever_arm`` from there).
     heading : Schedule
         Heading command of the towing end (rad, 0 north, positive to starboard). Default:
         0 until 30 s, then a ramp to pi/2 at 60 s (the 90 degree turn).
@@ -157,12 +171,43 @@ class Scenario:
     towfish_depth_change : Schedule
         Change of the towfish's depth command from its steady-tow depth (m). Default: a
         10 m step at 10 s.
-    towing_end : {"vehicle", "track"}
-        The 6-DOF towing vehicle (default), or a tow point moved along the commanded
+    towing_end : {"vehicle", "track", "ship"}
+        The 6-DOF towing vehicle (default); a tow point moved along the commanded
         heading and speed (:class:`~tow_drake.vehicles.PrescribedTrack`, a ship whose own
-        dynamics are not modelled).
+        dynamics are not modelled); or ``"ship"``: the ship ``ship`` whose calm-water
+        reference point (its centre of gravity) follows a prescribed track and which
+        heaves, rolls and pitches in ``sea``, the tow point at ``ship_lever_arm``
+        (:class:`~tow_drake.sea.ship_motion.ShipTowPoint`).
     track : TrackParams
-        The prescribed track's turn dynamics (``towing_end: track``).
+        The prescribed track's turn dynamics (``towing_end: track`` or ``ship``).
+    sea : IrregularSeaParams or None
+        A long-crested JONSWAP sea (:class:`~tow_drake.sea.waves.IrregularSeaParams`).
+        None (default): still water, the run as without waves. With ``towing_end:
+        ship`` the Froude-Krylov wave loads of a ship at zero speed
+        (:class:`~tow_drake.sea.waves.WaveLoadSource`; ``sea.direction`` is the waves'
+        travel direction from the bow toward starboard, fixed to the hull: a course
+        change does not turn the sea) drive its heave, roll and pitch. With
+        ``towing_end: vehicle`` the Froude-Krylov strip loads on the towing vehicle's
+        hull at its position (``sea.direction`` from north toward east, world axes;
+        :mod:`tow_drake.sea.hull_wave_loads`). Not with ``towing_end: track`` (a
+        prescribed track does not respond to waves). The towfish and the cable feel no
+        waves (they run deep).
+    ship : ShipParams
+        The towing ship (default: the thesis LNG carrier).
+    ship_lever_arm : list of float
+        The ship's tow point from its centre of gravity, body axes (forward, starboard,
+        down; m). Default [-138, 0, 6]: the stern, 3 m below the waterline.
+    wave_response : {"true", "identified"}
+        How the towing end answers the sea: ``"true"`` (default) the model itself
+        (:class:`~tow_drake.sea.ship_roll.ShipHeaveRollPitch` for the ship, the 6-DOF
+        vehicle with its hull's wave loads); or ``"identified"``: an LTI model identified
+        from a simulated record of that model in the same sea state with other waves
+        (seed ``sea.seed + 1``; :func:`~tow_drake.sea.ship_motion.identify_ship_motion`,
+        :func:`~tow_drake.sea.hull_wave_loads.identify_vehicle_wave_response`), run as a
+        continuous system (:func:`~tow_drake.sea.ship_motion.wave_motion_system`); the
+        towing vehicle is then a prescribed track at its depth, speed and heading with
+        the identified heave, roll and pitch about it (its controller unused). Unused
+        without a sea.
     towed_body : {"towfish", "clump_weight", "depressor"}
         The 6-DOF towfish (default), or a point body at the cable's end: ``clump_weight``
         or ``depressor`` (a body whose wing's lift pulls down).
@@ -172,7 +217,7 @@ class Scenario:
         The point body of ``towed_body: depressor`` (default
         :meth:`TowedBodyParams.depressor`).
     guidance : LosParams or None
-        Line-of-sight path following for the towing vehicle
+        Line-of-sight path following for the towing end, vehicle, track or ship
         (:class:`~tow_drake.guidance.LosGuidance`: waypoints, lookahead, acceptance
         radius, integral gain): it gives the heading command, and ``heading`` is then
         unused. None (default): the heading schedule.
@@ -237,6 +282,10 @@ class Scenario:
     towfish_depth_change: Schedule = field(default_factory=_default_depth_change)
     towing_end: str = "vehicle"
     track: TrackParams = field(default_factory=TrackParams)
+    sea: IrregularSeaParams | None = None
+    ship: ShipParams = field(default_factory=ShipParams)
+    ship_lever_arm: list[float] = field(default_factory=lambda: [-138.0, 0.0, 6.0])
+    wave_response: str = "true"
     towed_body: str = "towfish"
     clump_weight: TowedBodyParams = field(default_factory=TowedBodyParams)
     depressor: TowedBodyParams = field(default_factory=TowedBodyParams.depressor)
@@ -277,6 +326,7 @@ class Scenario:
             ("towed_body", TOWED_BODIES),
             ("integrator", INTEGRATORS),
             ("tie", TIES),
+            ("wave_response", WAVE_RESPONSES),
         ):
             if getattr(self, name) not in choices:
                 raise ValueError(
@@ -300,10 +350,13 @@ class Scenario:
             raise ValueError("Scenario.towfish must have no propeller (it is towed)")
         if not self.towing_vehicle.actuators.has_propeller:
             raise ValueError("Scenario.towing_vehicle needs a propeller")
-        if self.guidance is not None and self.towing_end != "vehicle":
+        self.ship_lever_arm = [
+            float(v) for v in require_vector("Scenario.ship_lever_arm", self.ship_lever_arm, 3, "m")
+        ]
+        if self.sea is not None and self.towing_end == "track":
             raise ValueError(
-                "Scenario.guidance (LOS) steers a towing vehicle: it needs towing_end "
-                f"'vehicle', got {self.towing_end!r}"
+                "Scenario.sea moves a ship or a vehicle; a prescribed track does not respond "
+                "to waves: towing_end must be 'ship' or 'vehicle' with a sea, got 'track'"
             )
         if self.speed is not None and min(self.speed.values) <= 0.0:
             raise ValueError(
@@ -329,6 +382,40 @@ class Scenario:
         if self.line_type is not None:
             return self.line_type.to_cable_params(self.water)
         return self.cable
+
+    @property
+    def towing_vehicle_stand_in(self) -> bool:
+        """True when the towing vehicle is its identified wave response on a track.
+
+        ``towing_end: vehicle`` with a sea and ``wave_response: identified``.
+        """
+        return (
+            self.towing_end == "vehicle"
+            and self.sea is not None
+            and self.wave_response == "identified"
+        )
+
+    @property
+    def towing_track_depth(self) -> float:
+        """Depth of the prescribed track's point (m): the ship's centre of gravity (d - KG,
+        negative above the water) with ``towing_end: ship``, else ``towing_depth``."""
+        if self.towing_end == "ship":
+            return center_of_gravity_depth(self.ship)
+        return self.towing_depth
+
+    @property
+    def towing_lever_arm(self) -> list[float] | None:
+        """Tow point from the track point, body axes (m), when the track carries a hull.
+
+        ``ship_lever_arm`` with ``towing_end: ship``; the towing vehicle's tow point
+        (``plant("towing").tow_point``) for its stand-in (:attr:`towing_vehicle_stand_in`);
+        None for a bare track or a simulated towing vehicle.
+        """
+        if self.towing_end == "ship":
+            return list(self.ship_lever_arm)
+        if self.towing_vehicle_stand_in:
+            return list(self.plant("towing").tow_point)
+        return None
 
     @property
     def speed_schedule(self) -> Schedule:

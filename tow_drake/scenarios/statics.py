@@ -268,7 +268,11 @@ def solve_statics(
        cable's force at its tow point (read from the solved cable) in its ``tow_force``
        input, so that the trim includes the cable's drag and pitch moment. Its tow point
        moves with its pitch, and the cable is solved again from there. A prescribed track
-       has its tow point at the towing depth.
+       has its tow point at the towing depth; a ship (``towing_end: ship``), or the
+       towing vehicle's identified stand-in on a track, at its lever arm r from the
+       track point (the ship's centre of gravity in calm water, the vehicle's origin at
+       the towing depth), upright: [0, 0, z_track] + R_z(psi) r. The sea is left out: the
+       run starts from the still-water tow with the hull at rest in its calm-water pose.
     3. Repeat until the tow point and the towfish's depth move less than 1e-7 m (three to
        four passes; the first uses the towing vehicle's free-running trim).
 
@@ -313,7 +317,11 @@ def solve_statics(
     relative = dataclasses.replace(s.water, current=list(np.asarray(s.water.current) - velocity))
     n = s.num_elements
     towing = towing_trim = None
-    if s.towing_end == "vehicle":
+    lever_arm = s.towing_lever_arm
+    if lever_arm is not None:  # a track carrying a hull: the ship, or the vehicle's stand-in
+        track_point = np.array([0.0, 0.0, s.towing_track_depth])
+        tow_point = track_point + _track_lever_arm_world(s, heading)
+    elif s.towing_end == "vehicle":
         towing = MarineVehicle(s.plant("towing"), _water_at(s.water, s.towing_depth))
         towing_trim = trim_straight_run(towing, speed, s.towing_depth)
         tow_point = _towing_tow_point(towing, towing_trim, heading)
@@ -412,6 +420,12 @@ def _towing_state(trim: StraightRunTrim, heading: float):
     return eta, trim.nu, trim.command
 
 
+def _track_lever_arm_world(scenario: Scenario, heading: float) -> np.ndarray:
+    """The towing track's lever arm (``Scenario.towing_lever_arm``) in world axes, upright
+    at ``heading`` (m)."""
+    return _rotate_about_down(heading) @ np.asarray(scenario.towing_lever_arm, dtype=float)
+
+
 def _towing_tow_point(towing: MarineVehicle, trim: StraightRunTrim, heading: float):
     eta, nu, _ = _towing_state(trim, heading)
     return towing.tow_point_kinematics(np.concatenate([eta, nu]))[:3]
@@ -442,11 +456,15 @@ def set_initial_state(system: TowSystem, root_context, statics: TowStatics) -> N
         )
         _tell_trim(system.towing_controller, root_context, trim)
     if system.track is not None:
+        heading = s.heading.value(0.0)
+        track_point = statics.tow_point
+        if s.towing_lever_arm is not None:  # the track moves the hull's point, not the tow point
+            track_point = statics.tow_point - _track_lever_arm_world(s, heading)
         system.track.set_state(
             system.track.GetMyMutableContextFromRoot(root_context),
-            statics.tow_point[0],
-            statics.tow_point[1],
-            s.heading.value(0.0),
+            track_point[0],
+            track_point[1],
+            heading,
         )
     if system.towfish is not None:
         fish = system.towfish

@@ -7,8 +7,21 @@
 
 Each vehicle is a 6-DOF :class:`~tow_drake.vehicles.MarineVehicle` steered by the
 controller its scenario names (:mod:`~tow_drake.scenarios.controllers`); the towing end may
-instead be a :class:`~tow_drake.vehicles.prescribed_track.PrescribedTrack`, and the towed
-body a clump weight at the cable's end B (its lumped end body). The cable is an
+instead be a :class:`~tow_drake.vehicles.prescribed_track.PrescribedTrack`, or a ship in a
+seaway, and the towed body a clump weight at the cable's end B (its lumped end body).
+LOS guidance (``Scenario.guidance``) steers the towing end, vehicle, track or ship.
+
+The ship (``towing_end: ship``)::
+
+    commands [-> LOS guidance] -> track --vehicle_state--> ship tow point --> cable end A
+    wave loads (JONSWAP) -> ship heave-roll-pitch --wave_motion--> ship tow point
+
+The track moves the ship's calm-water reference point (its centre of gravity); the
+:class:`~tow_drake.sea.waves.WaveLoadSource` drives either the true
+:class:`~tow_drake.sea.ship_roll.ShipHeaveRollPitch` or the identified LTI model as a
+continuous system (:func:`~tow_drake.sea.ship_motion.wave_motion_system`); without a sea
+the wave motion is zero. The :class:`~tow_drake.sea.ship_motion.ShipTowPoint` puts the tow
+point on its lever arm. The cable is an
 :class:`~tow_drake.cable.AncfCable` with both ends pinned to the vehicles' tow points, in
 its discrete mode (its own implicit step, forces held over the step) or continuous.
 With a depth profile of the current (``WaterParams.current_profile``) each vehicle's
@@ -19,8 +32,9 @@ state (the current at its depth); the cable applies the profile at each of its p
 from dataclasses import dataclass
 
 import numpy as np
-from pydrake.systems.framework import Diagram, DiagramBuilder, LeafSystem
+from pydrake.systems.framework import Diagram, DiagramBuilder, LeafSystem, OutputPort
 from pydrake.systems.primitives import (
+    ConstantVectorSource,
     LogVectorOutput,
     MatrixGain,
     TrajectorySource,
@@ -32,6 +46,16 @@ from tow_drake.guidance import LosGuidance, PursuitGuidance
 from tow_drake.scenarios.controllers import build_controller
 from tow_drake.scenarios.scenario import Scenario, Schedule, command_trajectory
 from tow_drake.sea.current import CurrentAtDepth
+from tow_drake.sea.ship_motion import (
+    WAVE_MOTION_SIZE,
+    ShipTowPoint,
+    identify_ship_motion,
+    wave_motion_system,
+)
+from tow_drake.sea.ship_roll import ShipHeaveRollPitch
+from tow_drake.sea.waves import WaveField, WaveLoadSource
+from tow_drake.signals import NUM_RIGID_STATES
+from tow_drake.sysid import StateSpaceModel
 from tow_drake.vehicles import MarineVehicle
 from tow_drake.vehicles.prescribed_track import PrescribedTrack
 
@@ -40,9 +64,17 @@ from tow_drake.vehicles.prescribed_track import PrescribedTrack
 class TowSystem:
     """The built Diagram and handles to its parts (see :func:`build_tow_system`).
 
-    ``towing_vehicle`` and ``towing_controller`` are None on a prescribed track (then
-    ``track`` is set); ``towfish``, ``towfish_controller`` and ``towfish_reference`` are
-    None with a clump weight (then the cable's end B is the body).
+    ``towing_vehicle`` and ``towing_controller`` are None on a prescribed track or a ship
+    (then ``track`` is set); ``towfish``, ``towfish_controller`` and ``towfish_reference``
+    are None with a clump weight (then the cable's end B is the body). With a ship,
+    ``ship_tow_point`` is its :class:`~tow_drake.sea.ship_motion.ShipTowPoint`,
+    ``ship_motion`` the system giving its wave motion (the true heave-roll-pitch model, the
+    identified model's ``LinearSystem``, or a zero source in still water),
+    ``ship_motion_model`` the identified discrete model (``wave_response: identified``)
+    and ``wave_source`` the wave loads (None in still water). A towing vehicle in a sea:
+    ``towing_wave_loads`` its hull's wave loads (``wave_response: true``), or, for its
+    identified stand-in on ``track``, ``ship_tow_point``, ``ship_motion`` and
+    ``ship_motion_model`` as for a ship.
     """
 
     scenario: Scenario
@@ -56,6 +88,11 @@ class TowSystem:
     towfish_controller: LeafSystem | None = None
     towfish_reference: TrajectorySource | None = None
     towing_guidance: LeafSystem | None = None
+    ship_tow_point: LeafSystem | None = None
+    ship_motion: LeafSystem | None = None
+    ship_motion_model: StateSpaceModel | None = None
+    wave_source: WaveLoadSource | None = None
+    towing_wave_loads: LeafSystem | None = None
 
 
 def _commands(scenario: Scenario, depth: Schedule, speed: Schedule) -> TrajectorySource:
@@ -88,18 +125,24 @@ def _add_steered_vehicle(
     cable: AncfCable,
     end: int,
     tie: str,
+    *,
+    wave_wrench_input: bool = False,
 ):
     """A vehicle and its controller, tied to the cable's end ``end`` (0: A, 1: B).
 
     Returns the vehicle and its controller; the controller's ``reference`` input is left
-    for the caller (guidance may come between).
+    for the caller (guidance may come between). ``wave_wrench_input`` gives the vehicle
+    its ``wave_wrench`` input (for the hull's wave loads).
     """
     params, name, controller_name = (
         (scenario.towing_vehicle, "towing_vehicle", scenario.towing_controller)
         if role == "towing"
         else (scenario.towfish, "towfish", scenario.towfish_controller)
     )
-    vehicle = builder.AddNamedSystem(name, MarineVehicle(scenario.plant(role), scenario.water))
+    vehicle = builder.AddNamedSystem(
+        name,
+        MarineVehicle(scenario.plant(role), scenario.water, wave_wrench_input=wave_wrench_input),
+    )
     controller = builder.AddNamedSystem(
         f"{role}_controller", build_controller(controller_name, params, scenario, role)
     )
@@ -123,6 +166,128 @@ def _add_steered_vehicle(
     return vehicle, controller
 
 
+def _add_towing_guidance(
+    builder: DiagramBuilder, scenario: Scenario, state_port: OutputPort, commands_port: OutputPort
+) -> LeafSystem:
+    """LOS guidance reading the towing end's ``state_port`` and passing on its commands."""
+    guidance = builder.AddNamedSystem("towing_guidance", LosGuidance(scenario.guidance))
+    builder.Connect(state_port, guidance.GetInputPort("vehicle_state"))
+    builder.Connect(commands_port, guidance.GetInputPort("reference"))
+    return guidance
+
+
+def _add_ship(
+    builder: DiagramBuilder, scenario: Scenario, ship_state_port: OutputPort
+) -> tuple[dict, OutputPort]:
+    """The ship's wave motion and its tow point, for ``towing_end: ship``.
+
+    Still water (``sea`` None): zero wave motion. A sea: its wave loads on the ship at
+    zero speed drive the true heave-roll-pitch model or the identified one (identified on
+    waves of seed ``sea.seed + 1``, run as a continuous system). Returns the TowSystem
+    parts (``ship_tow_point``, ``ship_motion``, ``ship_motion_model``, ``wave_source``)
+    and the wave-motion port (6: heave, roll, pitch and their rates).
+    """
+    s = scenario
+    source = model = None
+    if s.sea is None:
+        motion = builder.AddNamedSystem(
+            "ship_motion", ConstantVectorSource(np.zeros(WAVE_MOTION_SIZE))
+        )
+        motion_port = motion.get_output_port()
+    else:
+        field = WaveField.irregular(s.sea, s.water)
+        source = builder.AddNamedSystem("waves", WaveLoadSource(field, s.ship, s.water))
+        if s.wave_response == "true":
+            motion = builder.AddNamedSystem("ship_motion", ShipHeaveRollPitch(s.ship, s.water))
+            motion_port = motion.GetOutputPort("state")
+            loads_port = motion.GetInputPort("wave_loads")
+        else:
+            model = identify_ship_motion(s.sea, s.ship, s.water, seed=s.sea.seed + 1)
+            motion = builder.AddNamedSystem("ship_motion", wave_motion_system(model))
+            motion_port = motion.get_output_port()
+            loads_port = motion.get_input_port()
+        builder.Connect(source.GetOutputPort("wave_loads"), loads_port)
+    tow_point = builder.AddNamedSystem("ship_tow_point", ShipTowPoint(s.ship_lever_arm))
+    builder.Connect(ship_state_port, tow_point.GetInputPort("ship_state"))
+    builder.Connect(motion_port, tow_point.GetInputPort("wave_motion"))
+    parts = {
+        "ship_tow_point": tow_point,
+        "ship_motion": motion,
+        "ship_motion_model": model,
+        "wave_source": source,
+    }
+    return parts, motion_port
+
+
+_VEHICLE_WAVE_RESPONSES: dict[str, StateSpaceModel] = {}
+
+
+def _add_towing_vehicle_in_sea(
+    builder: DiagramBuilder,
+    scenario: Scenario,
+    *,
+    vehicle: MarineVehicle | None = None,
+    track: PrescribedTrack | None = None,
+) -> tuple[dict, OutputPort, OutputPort | None]:
+    """The towing VEHICLE in a sea (``towing_end: vehicle`` with ``sea`` set).
+
+    ``wave_response: true`` (pass ``vehicle``, built with its ``wave_wrench`` input): the
+    Froude-Krylov strip loads on its hull at its own position and attitude
+    (:func:`~tow_drake.sea.hull_wave_loads.add_hull_wave_loads`). ``"identified"`` (pass
+    ``track``, the vehicle's stand-in at its depth, speed and heading): the wave elevation
+    encountered at the track point (:class:`~tow_drake.sea.hull_wave_loads.
+    EncounteredElevation`) drives the vehicle's wave response identified in the same sea
+    state on waves of seed ``sea.seed + 1`` (:func:`~tow_drake.sea.hull_wave_loads.
+    identify_vehicle_wave_response`, running straight at ``tow_speed`` and
+    ``towing_depth`` without the cable's pull; kept per scenario sea, vehicle and water),
+    as a continuous system (:func:`~tow_drake.sea.ship_motion.wave_motion_system`), and a
+    :class:`~tow_drake.sea.ship_motion.ShipTowPoint` puts the tow point at the vehicle's
+    tow-point lever arm about the track point heaving, rolling and pitching with it
+    (about the upright: the vehicle's still-water trim pitch is left out).
+
+    Returns
+    -------
+    parts : dict
+        TowSystem parts (``towing_wave_loads``, or ``ship_tow_point``, ``ship_motion``
+        and ``ship_motion_model`` for the stand-in).
+    elevation : OutputPort
+        The wave elevation at the vehicle (1, m, positive up).
+    tow_point : OutputPort or None
+        The stand-in's tow-point kinematics (6); None for the simulated vehicle.
+    """
+    from tow_drake.sea.hull_wave_loads import (
+        EncounteredElevation,
+        add_hull_wave_loads,
+        identify_vehicle_wave_response,
+    )
+
+    s = scenario
+    field = WaveField.irregular(s.sea, s.water)
+    if vehicle is not None:
+        loads = add_hull_wave_loads(builder, vehicle, field, s.water)
+        return {"towing_wave_loads": loads}, loads.GetOutputPort("elevation"), None
+    plant = s.plant("towing")
+    key = repr((s.sea, plant, s.water, s.tow_speed, s.towing_depth))
+    if key not in _VEHICLE_WAVE_RESPONSES:
+        _VEHICLE_WAVE_RESPONSES[key] = identify_vehicle_wave_response(
+            s.sea, plant, s.water, seed=s.sea.seed + 1, speed=s.tow_speed, depth=s.towing_depth
+        )
+    model = _VEHICLE_WAVE_RESPONSES[key]
+    position = builder.AddNamedSystem(
+        "towing_track_position", MatrixGain(np.eye(3, NUM_RIGID_STATES))
+    )
+    builder.Connect(track.GetOutputPort("vehicle_state"), position.get_input_port())
+    elevation = builder.AddNamedSystem("towing_encountered_elevation", EncounteredElevation(field))
+    builder.Connect(position.get_output_port(), elevation.GetInputPort("position"))
+    motion = builder.AddNamedSystem("ship_motion", wave_motion_system(model))
+    builder.Connect(elevation.GetOutputPort("elevation"), motion.get_input_port())
+    tow_point = builder.AddNamedSystem("ship_tow_point", ShipTowPoint(s.towing_lever_arm))
+    builder.Connect(track.GetOutputPort("vehicle_state"), tow_point.GetInputPort("ship_state"))
+    builder.Connect(motion.get_output_port(), tow_point.GetInputPort("wave_motion"))
+    parts = {"ship_tow_point": tow_point, "ship_motion": motion, "ship_motion_model": model}
+    return parts, elevation.GetOutputPort("elevation"), tow_point.GetOutputPort("kinematics")
+
+
 def build_tow_system(scenario: Scenario, *, towfish_depth: float | None = None) -> TowSystem:
     """Wire the towed system into a Diagram.
 
@@ -136,12 +301,21 @@ def build_tow_system(scenario: Scenario, *, towfish_depth: float | None = None) 
     Returns
     -------
     TowSystem
+        Its loggers: ``tow_point`` (6), ``towing_force``, ``towfish_force`` (3),
+        ``cable_nodes``, ``tension``; with a towing vehicle ``towing_state`` (12) and
+        ``towing_actuators``; with a hull on a track (a ship, or the towing vehicle's
+        identified stand-in) ``ship_state`` (12, the track point as a level vehicle) and
+        ``ship_motion`` (6: heave m, roll, pitch rad, then their rates); in a sea
+        ``wave_elevation`` (1, m, positive up, at the ship's centre or the vehicle); with
+        a towfish ``towfish_state``, ``towfish_actuators``, ``towfish_reference``; with a
+        point body ``towed_body_position``; guidance and adaptation logs when present.
     """
     s = scenario
     builder = DiagramBuilder()
     parts: dict = {}
     implicit = s.tie == "implicit" and s.cable_time_step > 0.0
-    end_a = "vehicle" if implicit and s.towing_end == "vehicle" else "pinned"
+    simulated_towing_vehicle = s.towing_end == "vehicle" and not s.towing_vehicle_stand_in
+    end_a = "vehicle" if implicit and simulated_towing_vehicle else "pinned"
     if s.point_body is not None:
         end_b = s.point_body
     else:
@@ -159,27 +333,54 @@ def build_tow_system(scenario: Scenario, *, towfish_depth: float | None = None) 
     )
     towing_commands = builder.AddNamedSystem(
         "towing_reference",
-        _commands(s, Schedule.constant(s.towing_depth), s.speed_schedule),
+        _commands(s, Schedule.constant(s.towing_track_depth), s.speed_schedule),
     )
     guidance = None
-    if s.towing_end == "vehicle":
-        towing, controller = _add_steered_vehicle(builder, s, "towing", cable, 0, end_a)
-        commands_port = towing_commands.get_output_port()
+    commands_port = towing_commands.get_output_port()
+    wave_motion_port = elevation_port = None
+    if simulated_towing_vehicle:
+        towing, controller = _add_steered_vehicle(
+            builder, s, "towing", cable, 0, end_a, wave_wrench_input=s.sea is not None
+        )
+        if s.sea is not None:
+            sea_parts, elevation_port, _ = _add_towing_vehicle_in_sea(builder, s, vehicle=towing)
+            parts.update(sea_parts)
         if s.guidance is not None:
-            guidance = builder.AddNamedSystem("towing_guidance", LosGuidance(s.guidance))
-            builder.Connect(towing.GetOutputPort("state"), guidance.GetInputPort("vehicle_state"))
-            builder.Connect(commands_port, guidance.GetInputPort("reference"))
+            guidance = _add_towing_guidance(
+                builder, s, towing.GetOutputPort("state"), commands_port
+            )
             commands_port = guidance.GetOutputPort("reference")
-            parts.update(towing_guidance=guidance)
         builder.Connect(commands_port, controller.GetInputPort("reference"))
         tow_point_port = towing.GetOutputPort("tow_point_kinematics")
         parts.update(towing_vehicle=towing, towing_controller=controller)
     else:
         track = builder.AddNamedSystem("towing_track", PrescribedTrack(s.track))
-        builder.Connect(towing_commands.get_output_port(), track.GetInputPort("reference"))
-        tow_point_port = track.GetOutputPort("tow_point_kinematics")
+        if s.guidance is not None:  # reads the pose alone: vehicle_state feeds through
+            guidance = _add_towing_guidance(
+                builder, s, track.GetOutputPort("pose_state"), commands_port
+            )
+            commands_port = guidance.GetOutputPort("reference")
+        builder.Connect(commands_port, track.GetInputPort("reference"))
+        if s.towing_end == "ship":
+            ship_parts, wave_motion_port = _add_ship(
+                builder, s, track.GetOutputPort("vehicle_state")
+            )
+            parts.update(ship_parts)
+            tow_point_port = parts["ship_tow_point"].GetOutputPort("kinematics")
+            if parts["wave_source"] is not None:
+                elevation_port = parts["wave_source"].GetOutputPort("elevation")
+        elif s.towing_vehicle_stand_in:
+            sea_parts, elevation_port, tow_point_port = _add_towing_vehicle_in_sea(
+                builder, s, track=track
+            )
+            parts.update(sea_parts)
+            wave_motion_port = parts["ship_motion"].get_output_port()
+        else:
+            tow_point_port = track.GetOutputPort("tow_point_kinematics")
         builder.Connect(tow_point_port, cable.GetInputPort("end_a_kinematics"))
         parts.update(track=track)
+    if guidance is not None:
+        parts.update(towing_guidance=guidance)
     period = s.log_period
     loggers = {
         "tow_point": LogVectorOutput(tow_point_port, builder, period),
@@ -198,11 +399,18 @@ def build_tow_system(scenario: Scenario, *, towfish_depth: float | None = None) 
             loggers[f"{role}_adaptation"] = LogVectorOutput(
                 controller_system.GetOutputPort("adaptation"), builder, period
             )
-    if s.towing_end == "vehicle":
+    if simulated_towing_vehicle:
         loggers["towing_state"] = LogVectorOutput(towing.GetOutputPort("state"), builder, period)
         loggers["towing_actuators"] = LogVectorOutput(
             towing.GetOutputPort("actuator_state"), builder, period
         )
+    if wave_motion_port is not None:  # a hull on a track: the ship or the vehicle's stand-in
+        loggers["ship_state"] = LogVectorOutput(
+            parts["track"].GetOutputPort("vehicle_state"), builder, period
+        )
+        loggers["ship_motion"] = LogVectorOutput(wave_motion_port, builder, period)
+    if elevation_port is not None:
+        loggers["wave_elevation"] = LogVectorOutput(elevation_port, builder, period)
     if s.towed_body == "towfish":
         fish, fish_controller = _add_steered_vehicle(builder, s, "towfish", cable, 1, end_b)
         steady = 50.0 if towfish_depth is None else towfish_depth

@@ -404,6 +404,71 @@ class StateSpaceModel(StateSpaceMatrices):
         """
         return self._drake_linear_system(time_period=self.dt)
 
+    def to_continuous(
+        self, hold: str = "zoh"
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """The continuous model (A_c, B_c, C_c, D_c) whose ``hold`` discretisation is this one.
+
+        The inverse of :func:`discretize` (``discretize(model.to_continuous(hold), dt,
+        hold)`` gives the model back), by the principal matrix logarithm:
+
+        - ``"zoh"`` (input held between samples): the block exponential
+          expm([[A_c, B_c], [0, 0]] dt) = [[A, B], [0, I]], so [A_c, B_c] is the top
+          block row of logm([[A, B], [0, I]]) / dt; C_c = C, D_c = D.
+        - ``"foh"`` (input linear between samples, triangle hold; the right structure for
+          a sampled smooth input): A_c = logm(A) / dt; with Psi_1 B_c and Psi_2 B_c the
+          upper blocks of expm([[A_c dt, B_c dt, 0], [0, 0, I], [0, 0, 0]]) (linear in
+          B_c), B = (Psi_1 - Psi_2 + A Psi_2) B_c and D = D_c + C Psi_2 B_c, so
+          B_c = (Psi_1 - Psi_2 + A Psi_2)^-1 B and D_c = D - C Psi_2 B_c; C_c = C.
+
+        Parameters
+        ----------
+        hold : {"zoh", "foh"}
+            The hold the discrete model stands for.
+
+        Returns
+        -------
+        A_c, B_c, C_c, D_c : ndarray, shapes (n, n), (n, m), (p, n), (p, m)
+            x' = A_c x + B_c u, y = C_c x + D_c u, time in s.
+
+        Raises
+        ------
+        ValueError
+            For another ``hold``, or a pole z on the negative real axis or at zero: its
+            logarithm ln(z) has no real value, so no real continuous model samples to it
+            (such a pole comes from fitting noise or a too-slow sampling; identify a lower
+            order or sample faster).
+        """
+        holds = ("zoh", "foh")
+        if hold not in holds:
+            raise ValueError(f"hold must be one of {holds}, got {hold!r}")
+        for pole in np.linalg.eigvals(self.A):
+            on_axis = abs(pole.imag) <= 1e-12 * max(abs(pole), 1.0)
+            if abs(pole) <= 1e-12 or (on_axis and pole.real < 0.0):
+                raise ValueError(
+                    f"pole z = {complex(pole):.6g} of the discrete model lies on the negative "
+                    "real axis or at zero: ln(z) has no real value, so there is no real "
+                    "continuous equivalent; accepted: poles off (-inf, 0]"
+                )
+        n, m = self.B.shape
+        if hold == "zoh":
+            block = np.zeros((n + m, n + m))
+            block[:n, :n] = self.A
+            block[:n, n:] = self.B
+            block[n:, n:] = np.eye(m)
+            # the principal logarithm of a real matrix with no eigenvalue on (-inf, 0] is real
+            generator = np.real(scipy.linalg.logm(block)) / self.dt
+            return generator[:n, :n], generator[:n, n:], self.C.copy(), self.D.copy()
+        a_c = np.real(scipy.linalg.logm(self.A)) / self.dt
+        exponent = np.zeros((3 * n, 3 * n))
+        exponent[:n, :n] = a_c * self.dt
+        exponent[:n, n : 2 * n] = np.eye(n) * self.dt
+        exponent[n : 2 * n, 2 * n :] = np.eye(n)
+        blocks = scipy.linalg.expm(exponent)
+        psi_1, psi_2 = blocks[:n, n : 2 * n], blocks[:n, 2 * n :]
+        b_c = np.linalg.solve(psi_1 - psi_2 + self.A @ psi_2, self.B)
+        return a_c, b_c, self.C.copy(), self.D - self.C @ psi_2 @ b_c
+
 
 def discretize(system, dt: float, hold: str = "foh", *, method: str | None = None):
     """A continuous model (A, B, C, D) sampled every ``dt`` as a :class:`StateSpaceModel`.

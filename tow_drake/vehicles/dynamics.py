@@ -15,7 +15,9 @@ Kernels (``numba.njit``, fastmath without NaN/inf assumptions) fill output array
 - :func:`free_dynamics_kernel`: x -> the ``FREE_SIZE`` buffer laid out below;
 - :func:`derivative_from_free`: buffer, tow force, actuator commands -> x';
 - :func:`mobility_from_free`: buffer -> [W (row-major, 9), a_free (3)];
-- :func:`tow_point_kernel`: x -> tow point position and velocity (world).
+- :func:`tow_point_kernel`: x -> tow point position and velocity (world);
+- :func:`add_body_wrench`: adds an external body-frame wrench (a wave load) to the buffer's
+  nu'_free and a_free, so that the derivative and the tow-point mobility both see it.
 
 Float arrays run them compiled; object arrays (AutoDiffXd, for Drake's ``Linearize``) run
 the same code uncompiled (the ``py_func`` code objects with their helpers rebound,
@@ -60,6 +62,7 @@ __all__ = [
     "FREE_TOW_POINT",
     "MOBILITY_SIZE",
     "VehicleDynamics",
+    "add_body_wrench",
     "derivative_from_free",
     "free_dynamics_kernel",
     "mobility_from_free",
@@ -261,6 +264,44 @@ def mobility_from_free(
         out[9 + i] = free[FREE_ACCELERATION + i]
 
 
+@numba.njit(cache=True, fastmath=FASTMATH)
+def add_body_wrench(
+    free: np.ndarray, wrench: np.ndarray, inverse_mass: np.ndarray, tow_point: np.ndarray
+) -> None:  # pragma: no cover - compiled
+    """Add a body-frame wrench to a :func:`free_dynamics_kernel` buffer, in place.
+
+    The wrench w = [X, Y, Z, K, M, N] (N, N m, about the body origin) is one more term of
+    the generalized forces, so nu'_free gains M^-1 w and the tow point's free acceleration
+    a_free gains R (dv' + dw' x r_T) with [dv', dw'] = M^-1 w (the velocity-dependent part
+    of a_free does not change).
+
+    Parameters
+    ----------
+    free : ndarray, shape (FREE_SIZE,)
+        The buffer, updated.
+    wrench : ndarray, shape (6,)
+        [X, Y, Z, K, M, N] in body axes (N, N m).
+    inverse_mass : ndarray, shape (6, 6)
+        (M_RB + M_A)^-1.
+    tow_point : ndarray, shape (3,)
+        r_T, body axes (m).
+    """
+    change = np.empty(6, free.dtype)
+    for i in range(6):
+        acc = inverse_mass[i, 0] * wrench[0]
+        for j in range(1, 6):
+            acc += inverse_mass[i, j] * wrench[j]
+        change[i] = acc
+        free[FREE_NU_DOT + i] += acc
+    rx, ry, rz = tow_point[0], tow_point[1], tow_point[2]
+    ax = change[0] + change[4] * rz - change[5] * ry
+    ay = change[1] + change[5] * rx - change[3] * rz
+    az = change[2] + change[3] * ry - change[4] * rx
+    for i in range(3):
+        row = FREE_ROTATION + 3 * i
+        free[FREE_ACCELERATION + i] += free[row] * ax + free[row + 1] * ay + free[row + 2] * az
+
+
 _GENERIC = generic_twins(
     (
         rotation_into,
@@ -274,6 +315,7 @@ _GENERIC = generic_twins(
         free_dynamics_kernel,
         derivative_from_free,
         mobility_from_free,
+        add_body_wrench,
     )
 )
 
@@ -393,6 +435,19 @@ class VehicleDynamics:
             self.mass_matrices, out,
         )  # fmt: skip
         return out
+
+    def add_body_wrench(self, free, wrench) -> np.ndarray:
+        """Add a body-frame wrench (N, N m, about the origin) to a :meth:`free_dynamics` buffer.
+
+        See :func:`add_body_wrench`; ``free`` is updated in place and returned.
+        """
+        tow_point = self.coefficients[_TOW_POINT : _TOW_POINT + 3]
+        inverse = self.mass_matrices[2]
+        if _is_float(free) and _is_float(wrench):
+            add_body_wrench(free, wrench, inverse, tow_point)
+        else:
+            _GENERIC["add_body_wrench"](free, np.asarray(wrench), inverse, tow_point)
+        return free
 
     def derivative_from_free(self, free, x, command, tow_force, out=None) -> np.ndarray:
         """x' from a :meth:`free_dynamics` buffer, the actuator commands and the tow force (N)."""

@@ -4,7 +4,7 @@ Fossen's (2021) equations of motion, with the water moving at the current veloci
 
     eta' = J(eta) nu
     M_RB nu' + C_RB(nu) nu + M_A nu_r' + C_A(nu_r) nu_r + D(nu_r) nu_r + g(eta)
-        = tau_actuators + tau_tow
+        = tau_actuators + tau_tow + tau_waves
 
 Symbols
 -------
@@ -17,6 +17,9 @@ C_RB, C_A : their Coriolis-centripetal matrices (Fossen 2021, eq. 3.46); C_A(nu_
 D(nu_r) nu_r : drag and lift of hull and fins (:func:`tow_drake.vehicles.hull.hydrodynamic_forces`)
 g(eta) : weight and buoyancy (:func:`tow_drake.vehicles.hull.restoring_forces`), buoyancy lost as
     the hull breaks the surface z = 0
+tau_waves : an external wrench [X, Y, Z, K, M, N] (body axes, N and N m about the body
+    origin) at the optional ``wave_wrench`` input (the wave loads of
+    :class:`~tow_drake.sea.hull_wave_loads.HullWaveLoads`); absent by default
 J(eta) = diag(R_nb, T_Theta) : Euler-angle kinematics. T_Theta is singular at
     theta = +-90 deg (pitch straight up or down); the derivative raises there. A towed
     vehicle never gets near it; use a quaternion model for vehicles that do.
@@ -35,6 +38,7 @@ with J = [I_3, -S(r_T)] (tow point r_T, body axes) and M = M_RB + M_A,
 
 and the tow point's world acceleration is a_free + W F with the mobility
 W = R J M^-1 J^T R^T (1/kg): the ``tow_point_mobility`` output, for an implicit cable tie.
+The wave wrench is part of nu'_free, so a_free includes it.
 """
 
 import math
@@ -85,6 +89,7 @@ def MarineVehicle_(T):
             - actuator_command
             - tow_force
             - current
+            - wave_wrench
             output_ports:
             - state
             - tow_point_kinematics
@@ -101,6 +106,10 @@ def MarineVehicle_(T):
             ``AncfCable``'s end force outputs give. Zero when unconnected.
         current : input, size 3
             Current velocity, world NED (m/s). ``water.current`` when unconnected.
+        wave_wrench : input, size 6, only with ``wave_wrench_input=True``
+            [X, Y, Z, K, M, N] in body axes, about the body origin (N, N m), added to the
+            generalized forces (and so to the free acceleration of
+            ``tow_point_mobility``). Zero when unconnected.
         state : output, size 12
             [eta, nu] = [x, y, z, phi, theta, psi, u, v, w, p, q, r] (m, rad, m/s, rad/s).
         tow_point_kinematics : output, size 6
@@ -113,11 +122,12 @@ def MarineVehicle_(T):
             inverse effective mass W = R J M^-1 J^T R^T (symmetric positive definite)
             and its acceleration with zero tow force (world NED), so that under a tow
             force F (N, world) the tow point accelerates by a_free + W F. Depends on
-            the state and the ``current`` input, not on ``tow_force``.
+            the state and the ``current`` and ``wave_wrench`` inputs, not on
+            ``tow_force``.
 
         No output depends directly on ``tow_force`` or ``actuator_command``, and only
-        ``tow_point_mobility`` on ``current``, so a vehicle-cable-vehicle loop is not an
-        algebraic loop.
+        ``tow_point_mobility`` on ``current`` and ``wave_wrench``, so a vehicle-cable-vehicle
+        loop is not an algebraic loop, nor a vehicle-wave-load loop.
 
         Parameters
         ----------
@@ -125,12 +135,16 @@ def MarineVehicle_(T):
             The vehicle (default: the thesis towfish).
         water : WaterParams
             The water (default: still sea water).
+        wave_wrench_input : bool
+            Declare the ``wave_wrench`` input (default False: the vehicle of calm water,
+            without the port).
         """
 
         def _construct(
             self,
             params: VehicleParams | None = None,
             water: WaterParams | None = None,
+            wave_wrench_input: bool = False,
             converter=None,
         ):
             LeafSystem_[T].__init__(self, converter)
@@ -140,6 +154,11 @@ def MarineVehicle_(T):
                 raise ValueError(f"params must be VehicleParams, got {type(self.params)}")
             if not isinstance(self.water, WaterParams):
                 raise ValueError(f"water must be WaterParams, got {type(self.water)}")
+            if not isinstance(wave_wrench_input, bool):
+                raise ValueError(
+                    f"wave_wrench_input must be True or False, got {wave_wrench_input!r}"
+                )
+            self.wave_wrench_input = wave_wrench_input
             self.hull = HullModel.from_params(self.params, self.water)
             self.rigid_body_mass_matrix = rigid_body_mass_matrix(self.params)
             self.mass_matrix = self.rigid_body_mass_matrix + self.hull.added_mass
@@ -159,15 +178,21 @@ def MarineVehicle_(T):
             self._command_input = self.DeclareVectorInputPort("actuator_command", num_actuators)
             self._tow_force_input = self.DeclareVectorInputPort("tow_force", 3)
             self._current_input = self.DeclareVectorInputPort("current", 3)
-            # everything but the tow force and the actuator rates: state and current only
+            free_prerequisites = {
+                self.xc_ticket(),
+                self.input_port_ticket(self._current_input.get_index()),
+            }
+            self._wave_wrench_input = None
+            if wave_wrench_input:
+                self._wave_wrench_input = self.DeclareVectorInputPort("wave_wrench", 6)
+                free_prerequisites.add(self.input_port_ticket(self._wave_wrench_input.get_index()))
+            # everything but the tow force and the actuator rates: state, current and the
+            # wave wrench only
             model = np.zeros(FREE_SIZE, dtype=float if is_float else object)
             self._free_cache = self.DeclareCacheEntry(
                 "free_dynamics",
                 ValueProducer(allocate=AbstractValue.Make(model).Clone, calc=self._calc_free),
-                prerequisites_of_calc={
-                    self.xc_ticket(),
-                    self.input_port_ticket(self._current_input.get_index()),
-                },
+                prerequisites_of_calc=free_prerequisites,
             )
             state_only = {self.xc_ticket()}
             self.DeclareVectorOutputPort(
@@ -196,7 +221,9 @@ def MarineVehicle_(T):
             )
 
         def _construct_copy(self, other, converter=None):
-            Impl._construct(self, other.params, other.water, converter=converter)
+            Impl._construct(
+                self, other.params, other.water, other.wave_wrench_input, converter=converter
+            )
 
         # ---- helpers -------------------------------------------------------------
         @property
@@ -303,6 +330,9 @@ def MarineVehicle_(T):
                 )
             else:
                 self.dynamics.free_dynamics(x, self._current(context), value.get_mutable_value())
+            port = self._wave_wrench_input
+            if port is not None and port.HasValue(context):
+                self.dynamics.add_body_wrench(value.get_mutable_value(), port.Eval(context))
 
         def DoCalcTimeDerivatives(self, context, derivatives):
             free = self._free_cache.Eval(context)

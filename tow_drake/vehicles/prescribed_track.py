@@ -9,7 +9,16 @@ turning ability,
 
 with U = u_d the commanded speed (m/s), psi_d the commanded heading (rad), T_psi the
 heading time constant (s) and r_max the largest turn rate (rad/s). The tow point moves with
-the track's reference point (no lever arm, no roll).
+the track's reference point (no lever arm, no roll); a ship's tow point on a lever arm,
+heaving, rolling and pitching in waves, is :class:`~tow_drake.sea.ship_motion.ShipTowPoint`
+reading this track's ``vehicle_state``.
+
+Limitation: the depth z = z_d follows the reference's depth, but the ``reference`` input
+carries values, not rates, so the reported vertical velocity is 0 even while z_d varies
+(a depth ramp of rate z_d' moves the tow point at z_d' while reporting vz = 0, and
+``vehicle_state`` reports w = 0). The scenarios hold the track's depth constant, where this
+is exact; a caller that varies the depth and needs vz must take it from the depth command's
+own derivative.
 """
 
 # Drake's yaml loader resolves dataclass field types at run time: no
@@ -22,7 +31,7 @@ from pydrake.systems.framework import BasicVector_, LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
 from tow_drake._validation import positive, validate_fields
-from tow_drake.signals import AutopilotReference
+from tow_drake.signals import NUM_RIGID_STATES, AutopilotReference, VehicleState
 
 
 @dataclass
@@ -58,6 +67,8 @@ def PrescribedTrack_(T):
             - reference
             output_ports:
             - tow_point_kinematics
+            - vehicle_state
+            - pose_state
 
         Ports
         -----
@@ -66,10 +77,22 @@ def PrescribedTrack_(T):
             (:data:`~tow_drake.signals.AutopilotReference`).
         tow_point_kinematics : output, size 6
             World position (m) and velocity (m/s) of the tow point, NED
-            (:data:`~tow_drake.signals.PointKinematics`).
+            (:data:`~tow_drake.signals.PointKinematics`); vz = 0 (module docstring).
+        vehicle_state : output, size 12
+            The track point as a vehicle (:data:`~tow_drake.signals.VehicleState`):
+            [x, y, z_d, 0, 0, psi, u_d, 0, 0, 0, 0, psi'] (m, rad, m/s, rad/s), level,
+            no sideslip, r = psi' the turn rate of the module docstring.
+        pose_state : output, size 12
+            [x, y, 0, 0, 0, psi, 0, ..., 0] (m, rad) in the VehicleState layout: the
+            position and heading alone, from the state only. A guidance law that reads
+            position and heading (:class:`~tow_drake.guidance.LosGuidance`) reads this
+            port and feeds ``reference``: ``vehicle_state`` depends on ``reference``
+            (depth, speed and turn rate pass straight through), so that loop through it
+            would be algebraic.
 
-        Continuous state [x (m), y (m), psi (rad)]; the output depends on the state and
-        on the reference (depth and speed pass straight through).
+        Continuous state [x (m), y (m), psi (rad)]; ``tow_point_kinematics`` and
+        ``vehicle_state`` depend on the state and on the reference (depth and speed pass
+        straight through), ``pose_state`` on the state only.
 
         Parameters
         ----------
@@ -82,6 +105,10 @@ def PrescribedTrack_(T):
             self.DeclareContinuousState(3)
             self._reference_input = self.DeclareVectorInputPort("reference", 3)
             self.DeclareVectorOutputPort("tow_point_kinematics", 6, self._calc_kinematics)
+            self.DeclareVectorOutputPort("vehicle_state", 12, self._calc_vehicle_state)
+            self.DeclareVectorOutputPort(
+                "pose_state", 12, self._calc_pose_state, prerequisites_of_calc={self.xc_ticket()}
+            )
 
         def _construct_copy(self, other, converter=None):
             Impl._construct(self, other.params, converter=converter)
@@ -90,12 +117,16 @@ def PrescribedTrack_(T):
             """Place the track at (north, east) (m) heading ``heading`` (rad)."""
             context.SetContinuousState([north, east, heading])
 
+        def _turn_rate(self, psi, reference):
+            """psi' = sat((psi_d - psi) / T_psi, r_max) (rad/s)."""
+            rate_limit = self.params.max_turn_rate
+            rate = (reference.heading - psi) / self.params.heading_time_constant
+            return np.minimum(np.maximum(rate, -rate_limit), rate_limit)
+
         def DoCalcTimeDerivatives(self, context, derivatives):
             _, _, psi = context.get_continuous_state_vector().CopyToVector()
             reference = AutopilotReference(self._reference_input.Eval(context))
-            rate_limit = self.params.max_turn_rate
-            rate = (reference.heading - psi) / self.params.heading_time_constant
-            rate = np.minimum(np.maximum(rate, -rate_limit), rate_limit)
+            rate = self._turn_rate(psi, reference)
             speed = reference.speed
             derivatives.get_mutable_vector().SetFromVector(
                 [speed * np.cos(psi), speed * np.sin(psi), rate]
@@ -108,6 +139,22 @@ def PrescribedTrack_(T):
             output.SetFromVector(
                 [north, east, reference.depth, speed * np.cos(psi), speed * np.sin(psi), 0.0 * psi]
             )
+
+        def _calc_vehicle_state(self, context, output: BasicVector_[T]):
+            north, east, psi = context.get_continuous_state_vector().CopyToVector()
+            reference = AutopilotReference(self._reference_input.Eval(context))
+            values = np.full(NUM_RIGID_STATES, 0.0 * psi)
+            state = VehicleState(values)
+            state.x, state.y, state.z, state.psi = north, east, reference.depth, psi
+            state.u, state.r = reference.speed, self._turn_rate(psi, reference)
+            output.SetFromVector(values)
+
+        def _calc_pose_state(self, context, output: BasicVector_[T]):
+            north, east, psi = context.get_continuous_state_vector().CopyToVector()
+            values = np.full(NUM_RIGID_STATES, 0.0 * psi)
+            state = VehicleState(values)
+            state.x, state.y, state.psi = north, east, psi
+            output.SetFromVector(values)
 
     return Impl
 

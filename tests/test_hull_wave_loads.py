@@ -1,0 +1,517 @@
+"""Wave loads on the hull strips against analytic answers; the towing vehicle in a sea.
+
+References, none built from the code under test:
+
+- a slender submerged cylinder (the hull model's strips with the nose and tail shrunk to
+  nothing) in a regular head or beam wave: force rho V a omega^2 e^{-kd} (1 + C_a) times
+  (1/L) int cos(k x) dx = sinc(k L / 2) over its length, pitch moment from
+  int x sin(k x) dx = 2 (sin(kh) - kh cos(kh)) / k^2;
+- a small body (k L << 1): rho V a_w with a_w = -grad(p) / rho, the pressure gradient of
+  the linear deep-water wave p = rho g a e^{-kz} cos(...) taken by central differences;
+- the depth decay e^{-k d} between two depths;
+- the vehicle's wave wrench input: nu' changes by M^-1 w, the tow point's free
+  acceleration by R (dv' + dw' x r_T), and nothing at all with a zero wrench.
+"""
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+from pydrake.autodiffutils import AutoDiffXd, ExtractValue, InitializeAutoDiff
+from pydrake.systems.analysis import ResetIntegratorFromFlags, Simulator
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput
+
+from tow_drake import HullCoefficients, MarineVehicle, PdAutopilot, VehicleParams, WaterParams
+from tow_drake.control.trim import ControllerTrim
+from tow_drake.sea.hull_wave_loads import (
+    EncounteredElevation,
+    HullWaveLoads,
+    StripWaveLoads,
+    add_hull_wave_loads,
+    identify_vehicle_wave_response,
+    sample_vehicle_wave_record,
+)
+from tow_drake.sea.waves import IrregularSeaParams, JonswapParams, RegularWaveParams, WaveField
+from tow_drake.sysid import compare, fit_percent
+from tow_drake.vehicles.kinematics import rotation_matrix
+from tow_drake.vehicles.trim import trim_straight_run
+
+WATER = WaterParams()
+RHO = WATER.density
+HEAD_SEA = math.pi  # waves travelling south, against a vehicle heading north
+BEAM_SEA = math.pi / 2  # travelling east: from port of a vehicle heading north
+TEST_SEA = JonswapParams(significant_height=2.0, peak_period=8.0)
+CYLINDER_LENGTH, CYLINDER_RADIUS = 20.0, 0.5
+
+
+def _cylinder(center_x: float = 0.0) -> VehicleParams:
+    """A 20 m x 1 m cylinder: the reference hull with nose and tail of 2e-5 m."""
+    hull = HullCoefficients(
+        reference_length=1.0,
+        nose_length=1e-6,
+        mid_length=1.0,
+        tail_length=1e-6,
+        nose_offset=0.0,
+        tail_offset=0.0,
+        tail_half_angle=0.0,
+        diameter=2.0 * CYLINDER_RADIUS / CYLINDER_LENGTH,
+    )
+    return VehicleParams(
+        length=CYLINDER_LENGTH,
+        mass=1000.0,
+        inertia=[10.0, 100.0, 100.0],
+        center_of_mass=[center_x, 0.0, 0.0],
+        displaced_volume=None,
+        hull=hull,
+    )
+
+
+def _regular(wavelength: float, direction: float, height: float = 2.0, phase: float = 0.3):
+    params = RegularWaveParams(
+        height=height, wavelength=wavelength, direction=direction, phase=phase
+    )
+    return params, WaveField.regular(params, WATER)
+
+
+def _state(x=10.0, y=-5.0, z=6.0, phi=0.0, theta=0.0, psi=0.0) -> np.ndarray:
+    state = np.zeros(12)
+    state[:6] = [x, y, z, phi, theta, psi]
+    return state
+
+
+def _times(frequency: float, count: int = 12) -> np.ndarray:
+    return np.linspace(0.0, 2.0 * math.pi / frequency, count, endpoint=False) + 3.7
+
+
+@pytest.mark.parametrize("method", ["series", "direct"])
+def test_cylinder_in_a_head_wave_matches_the_length_integral(method):
+    length, depth = CYLINDER_LENGTH, 6.0
+    k = 2.4 / length  # k L / 2 = 1.2: the length factor sinc is 0.777
+    params, field = _regular(2.0 * math.pi / k, HEAD_SEA)
+    loads = StripWaveLoads(field, _cylinder(), WATER)
+    volume = math.pi * CYLINDER_RADIUS**2 * length
+    assert loads.displaced_volume == pytest.approx(volume, rel=2e-6)  # the strips' geometry
+    a, omega, half = params.amplitude, params.frequency(WATER.gravity), 0.5 * length
+    acceleration = a * omega**2 * math.exp(-k * depth)
+    sinc = math.sin(k * half) / (k * half)
+    first_moment = 2.0 * (math.sin(k * half) - k * half * math.cos(k * half)) / k**2
+    state = _state(z=depth)
+    for t in _times(omega):
+        # along the travel direction (south) the vehicle's origin is at X = -x
+        psi = omega * t + params.phase - k * (-state[0])
+        wrench = loads.wrench(t, state, method=method)
+        scale = RHO * volume * acceleration
+        # surge: Froude-Krylov only; heave: (1 + C_a) with C_a = 1
+        assert wrench[0] == pytest.approx(scale * sinc * math.sin(psi), abs=1e-5 * scale)
+        assert wrench[2] == pytest.approx(2.0 * scale * sinc * math.cos(psi), abs=1e-5 * scale)
+        pitch = 2.0 * RHO * math.pi * CYLINDER_RADIUS**2 * acceleration * first_moment
+        assert wrench[4] == pytest.approx(pitch * math.sin(psi), abs=1e-5 * scale * half)
+        assert wrench[[1, 3, 5]] == pytest.approx(np.zeros(3), abs=1e-9 * scale)
+
+
+@pytest.mark.parametrize("method", ["series", "direct"])
+def test_cylinder_in_a_beam_wave_feels_the_whole_volume_and_no_moment(method):
+    depth, k = 6.0, 0.12
+    params, field = _regular(2.0 * math.pi / k, BEAM_SEA)
+    loads = StripWaveLoads(field, _cylinder(), WATER)
+    omega = params.frequency(WATER.gravity)
+    volume = math.pi * CYLINDER_RADIUS**2 * CYLINDER_LENGTH
+    scale = RHO * volume * 2.0 * params.amplitude * omega**2 * math.exp(-k * depth)
+    state = _state(z=depth)
+    for t in _times(omega):
+        psi = omega * t + params.phase - k * state[1]  # travelling east: X = y
+        wrench = loads.wrench(t, state, method=method)
+        assert wrench[1] == pytest.approx(-scale * math.sin(psi), abs=1e-5 * scale)
+        assert wrench[2] == pytest.approx(scale * math.cos(psi), abs=1e-5 * scale)
+        # symmetric about its origin, every strip in phase: no moment at all
+        assert wrench[[0, 3, 4, 5]] == pytest.approx(np.zeros(4), abs=1e-9 * scale)
+
+
+def _pressure_gradient_acceleration(field: WaveField, t: float, point: np.ndarray):
+    """-grad(p) / rho of p = rho g a e^{-kz} cos(omega t - k X + eps), central differences."""
+    a, k = field.amplitudes[0], field.wavenumbers[0]
+    omega, eps = field.frequencies[0], field.phases[0]
+    direction = np.array([math.cos(field.direction), math.sin(field.direction), 0.0])
+
+    def pressure_over_rho(p):
+        return (
+            WATER.gravity * a * math.exp(-k * p[2]) * math.cos(omega * t - k * direction @ p + eps)
+        )
+
+    step = 1e-3
+    gradient = [
+        (pressure_over_rho(point + step * e) - pressure_over_rho(point - step * e)) / (2 * step)
+        for e in np.eye(3)
+    ]
+    return -np.array(gradient)
+
+
+def test_small_body_feels_rho_v_times_the_water_acceleration():
+    # the towing vehicle (8.2 m) in 2 km and 20 km waves: k L = 0.026 and 0.0026; an
+    # oblique wave on a tilted body
+    params = VehicleParams.towing_vehicle()
+    state = _state(x=30.0, y=-40.0, z=12.0, phi=0.2, theta=-0.15, psi=1.1)
+    rotation = rotation_matrix(*state[3:6])
+    factors = np.array([1.0, 2.0, 2.0])  # Froude-Krylov axially, (1 + C_a) across
+    moment_ratios = []
+    for wavelength in (2000.0, 20000.0):
+        _, field = _regular(wavelength, 0.7, height=3.0)
+        loads = StripWaveLoads(field, params, WATER)
+        k_length = field.wavenumbers[0] * params.length
+        wrenches, forces = [], []
+        for t in _times(field.frequencies[0], 64):
+            water = _pressure_gradient_acceleration(field, t, state[:3])
+            forces.append(RHO * params.displaced_volume * factors * (rotation.T @ water))
+            wrenches.append(loads.wrench(t, state))
+        wrenches, forces = np.array(wrenches), np.array(forces)
+        scale = np.max(np.linalg.norm(forces, axis=1))  # the force's amplitude
+        assert np.max(np.abs(wrenches[:, :3] - forces)) <= k_length**2 * scale  # O((k L)^2)
+        ratio = np.max(np.abs(wrenches[:, 3:])) / (scale * params.length)
+        moment_ratios.append(ratio)
+        assert ratio <= 0.1 * k_length  # the volume is centred on the origin
+    # ... and the moment vanishes with k L, linearly
+    assert moment_ratios[1] / moment_ratios[0] == pytest.approx(0.1, rel=0.01)
+    # without the diffraction term the force is the Froude-Krylov force rho V a_w alone
+    froude_krylov = StripWaveLoads(field, params, WATER, added_mass_coefficient=0.0)
+    water = _pressure_gradient_acceleration(field, 5.0, state[:3])
+    expected = RHO * params.displaced_volume * (rotation.T @ water)
+    assert np.allclose(froude_krylov.wrench(5.0, state)[:3], expected, rtol=1e-3, atol=0)
+
+
+def test_pitch_and_yaw_moments_are_the_force_times_its_lever_arm():
+    # the cylinder with its volume 3 m ahead of the origin; in a beam wave every strip is
+    # in phase, so the moments are exactly the force times the lever arm
+    lever = 3.0
+    _, field = _regular(100.0, BEAM_SEA)
+    loads = StripWaveLoads(field, _cylinder(center_x=lever), WATER)
+    state = _state(z=8.0)
+    for t in _times(field.frequencies[0]):
+        wrench = loads.wrench(t, state)
+        force = np.linalg.norm(wrench[:3])
+        # force down ahead of the origin pitches the bow down (negative M), to starboard
+        # turns it to starboard (positive N)
+        assert wrench[4] == pytest.approx(-lever * wrench[2], abs=1e-9 * force * lever)
+        assert wrench[5] == pytest.approx(lever * wrench[1], abs=1e-9 * force * lever)
+        assert wrench[3] == 0.0
+        if abs(wrench[2]) > 0.1 * force:
+            assert np.sign(wrench[4]) == -np.sign(wrench[2])
+
+
+def _amplitude(loads: StripWaveLoads, state: np.ndarray, index: int) -> float:
+    """Amplitude of a load in a regular wave: from two times a quarter period apart."""
+    quarter = 0.5 * math.pi / loads.wave_field.frequencies[0]
+    return math.hypot(loads.wrench(1.0, state)[index], loads.wrench(1.0 + quarter, state)[index])
+
+
+def test_loads_decay_as_exp_of_minus_k_times_depth():
+    params = VehicleParams.towing_vehicle()
+    _, field = _regular(100.0, HEAD_SEA)
+    loads = StripWaveLoads(field, params, WATER)
+    k = field.wavenumbers[0]
+    shallow, deep = _state(z=5.0), _state(z=15.0)
+    for index in (0, 2, 4):  # surge, heave, pitch
+        ratio = _amplitude(loads, deep, index) / _amplitude(loads, shallow, index)
+        assert ratio == pytest.approx(math.exp(-k * 10.0), rel=1e-10)
+
+
+def test_series_and_direct_sums_agree_and_the_surface_is_handled():
+    params = VehicleParams.towing_vehicle()
+    field = WaveField.irregular(IrregularSeaParams(spectrum=TEST_SEA, direction=2.0), WATER)
+    loads = StripWaveLoads(field, params, WATER)
+    assert loads.uses_series
+    rng = np.random.default_rng(5)
+    for _ in range(20):
+        # fully submerged: the series' domain
+        depth = 5.0 + 5.0 * rng.random()
+        state = _state(*rng.normal(0.0, 50.0, 2), depth, *rng.normal(0.0, 0.2, 3))
+        t = 1000.0 * rng.random()
+        series = loads.wrench(t, state, method="series")
+        direct = loads.wrench(t, state, method="direct")
+        assert np.max(np.abs(series - direct)) <= 1e-12 * np.max(np.abs(direct))
+    # clear of the water: nothing; awash: less than fully submerged at the surface
+    assert np.array_equal(loads.wrench(3.0, _state(z=-5.0)), np.zeros(6))
+    regular = StripWaveLoads(_regular(100.0, HEAD_SEA)[1], params, WATER)
+    awash = _amplitude(regular, _state(z=0.0), 2)
+    submerged = _amplitude(regular, _state(z=0.6), 2)
+    assert 0.3 * submerged < awash < 0.7 * submerged
+    with pytest.raises(ValueError, match="method must be"):
+        loads.wrench(0.0, _state(), method="exact")
+    with pytest.raises(ValueError, match="added_mass_coefficient must be in \\[0, inf\\)"):
+        StripWaveLoads(field, params, WATER, added_mass_coefficient=-1.0)
+
+
+def _calm(field: WaveField) -> WaveField:
+    return dataclasses.replace(field, amplitudes=np.zeros_like(field.amplitudes))
+
+
+def test_calm_sea_gives_an_exactly_zero_wrench_and_elevation():
+    field = _calm(WaveField.irregular(IrregularSeaParams(spectrum=TEST_SEA), WATER))
+    system = HullWaveLoads(field, VehicleParams.towing_vehicle(), WATER)
+    context = system.CreateDefaultContext()
+    system.GetInputPort("vehicle_state").FixValue(context, _state(z=3.0, theta=0.1))
+    for t in (0.0, 17.3):
+        context.SetTime(t)
+        assert np.array_equal(system.GetOutputPort("wave_wrench").Eval(context), np.zeros(6))
+        assert system.GetOutputPort("elevation").Eval(context)[0] == 0.0
+
+
+def test_elevation_outputs_are_the_wave_at_the_moving_point():
+    _, field = _regular(150.0, 2.2)
+    point = EncounteredElevation(field)
+    loads = HullWaveLoads(field, VehicleParams.towing_vehicle(), WATER)
+    contexts = point.CreateDefaultContext(), loads.CreateDefaultContext()
+    state = _state(x=12.0, y=-7.0, z=3.0)
+    point.GetInputPort("position").FixValue(contexts[0], state[:3])
+    loads.GetInputPort("vehicle_state").FixValue(contexts[1], state)
+    k, omega, eps = field.wavenumbers[0], field.frequencies[0], field.phases[0]
+    for t in (0.0, 4.1):
+        for context in contexts:
+            context.SetTime(t)
+        along = 12.0 * math.cos(2.2) - 7.0 * math.sin(2.2)
+        expected = field.amplitudes[0] * math.cos(omega * t - k * along + eps)
+        assert point.GetOutputPort("elevation").Eval(contexts[0])[0] == pytest.approx(expected)
+        assert loads.GetOutputPort("elevation").Eval(contexts[1])[0] == pytest.approx(expected)
+
+
+# ---- the vehicle's wave wrench input ---------------------------------------------------
+
+
+def _autopilot_run(vehicle, wave_field=None, duration=20.0, connect_zero=False):
+    """The towing vehicle from its trim at 2 m/s, 3 m, under its autopilot: state log."""
+    builder = DiagramBuilder()
+    builder.AddNamedSystem("vehicle", vehicle)
+    if wave_field is not None:
+        add_hull_wave_loads(builder, vehicle, wave_field)
+    elif connect_zero:
+        zero = builder.AddSystem(ConstantVectorSource(np.zeros(6)))
+        builder.Connect(zero.get_output_port(), vehicle.GetInputPort("wave_wrench"))
+    pilot = builder.AddSystem(PdAutopilot.for_vehicle(vehicle))
+    reference = builder.AddSystem(ConstantVectorSource(np.array([3.0, 0.0, 2.0])))
+    builder.Connect(vehicle.GetOutputPort("state"), pilot.GetInputPort("vehicle_state"))
+    builder.Connect(reference.get_output_port(), pilot.GetInputPort("reference"))
+    builder.Connect(
+        pilot.GetOutputPort("actuator_command"), vehicle.GetInputPort("actuator_command")
+    )
+    logger = LogVectorOutput(vehicle.GetOutputPort("state"), builder, 0.1)
+    diagram = builder.Build()
+    trim = trim_straight_run(MarineVehicle(vehicle.params, vehicle.water), 2.0, 3.0)
+    simulator = Simulator(diagram)
+    context = simulator.get_mutable_context()
+    vehicle.set_state(vehicle.GetMyMutableContextFromRoot(context), trim.eta, trim.nu, trim.command)
+    pilot.set_trim(
+        pilot.GetMyMutableContextFromRoot(context),
+        ControllerTrim(
+            pitch=trim.pitch,
+            fin=trim.stern_plane,
+            surge=float(trim.nu[0]),
+            thrust=trim.thrust,
+            speed_command=2.0,
+        ),
+    )
+    ResetIntegratorFromFlags(simulator, "runge_kutta3", 0.1)
+    simulator.AdvanceTo(duration)
+    log = logger.FindLog(context)
+    return log.sample_times(), log.data(), trim, simulator
+
+
+def test_zero_wave_wrench_reproduces_the_default_vehicle_bit_for_bit():
+    params = VehicleParams.towing_vehicle()
+    default = _autopilot_run(MarineVehicle(params, WATER))[1]
+    calm = _calm(WaveField.irregular(IrregularSeaParams(spectrum=TEST_SEA), WATER))
+    for kwargs in ({}, {"connect_zero": True}, {"wave_field": calm}):
+        vehicle = MarineVehicle(params, WATER, wave_wrench_input=True)
+        assert np.array_equal(_autopilot_run(vehicle, **kwargs)[1], default), kwargs
+    assert not MarineVehicle(params, WATER).HasInputPort("wave_wrench")
+
+
+@pytest.mark.parametrize("factory", [VehicleParams.towing_vehicle, VehicleParams.towfish])
+def test_wave_wrench_is_a_generalized_force_in_the_derivative_and_the_mobility(factory):
+    params = factory()
+    plain = MarineVehicle(params, WATER)
+    vehicle = MarineVehicle(params, WATER, wave_wrench_input=True)
+    rng = np.random.default_rng(2)
+    inverse_mass = np.linalg.inv(vehicle.mass_matrix)
+    r_t = np.asarray(params.tow_point)
+    for _ in range(5):
+        eta = rng.normal(0.0, [1.0, 1.0, 1.0, 0.3, 0.3, 0.3]) + np.array([0, 0, 20, 0, 0, 0])
+        x = np.concatenate([eta, rng.normal(0, 0.5, 6), np.zeros(vehicle.num_actuators)])
+        force, current = rng.normal(0, 500, 3), rng.normal(0, 0.3, 3)
+        wrench = rng.normal(0, 1000, 6)
+        contexts = plain.CreateDefaultContext(), vehicle.CreateDefaultContext()
+        for system, context in zip((plain, vehicle), contexts, strict=True):
+            context.SetContinuousState(x)
+            system.GetInputPort("tow_force").FixValue(context, force)
+            system.GetInputPort("current").FixValue(context, current)
+        # unconnected: zero; connected to zero: the plain vehicle exactly
+        same = plain.EvalTimeDerivatives(contexts[0]).CopyToVector()
+        assert np.array_equal(vehicle.EvalTimeDerivatives(contexts[1]).CopyToVector(), same)
+        vehicle.GetInputPort("wave_wrench").FixValue(contexts[1], np.zeros(6))
+        assert np.array_equal(vehicle.EvalTimeDerivatives(contexts[1]).CopyToVector(), same)
+        mobility = plain.GetOutputPort("tow_point_mobility").Eval(contexts[0])
+        assert np.array_equal(
+            vehicle.GetOutputPort("tow_point_mobility").Eval(contexts[1]), mobility
+        )
+        vehicle.GetInputPort("wave_wrench").FixValue(contexts[1], wrench)
+        change = vehicle.EvalTimeDerivatives(contexts[1]).CopyToVector() - same
+        expected = inverse_mass @ wrench
+        assert np.allclose(change[6:12], expected, rtol=1e-12, atol=1e-14 * np.abs(expected).max())
+        assert np.array_equal(change[:6], np.zeros(6))
+        assert np.array_equal(change[12:], np.zeros(vehicle.num_actuators))
+        # the tow point's free acceleration gains R (dv' + dw' x r_T); W does not change
+        rotation = rotation_matrix(*x[3:6])
+        shift = rotation @ (expected[:3] + np.cross(expected[3:], r_t))
+        got = vehicle.GetOutputPort("tow_point_mobility").Eval(contexts[1])
+        assert np.array_equal(got[:9], mobility[:9])
+        assert np.allclose(got[9:] - mobility[9:], shift, rtol=1e-10, atol=1e-12)
+        # the AutoDiff instantiation keeps the port and gives the float values
+        ad_vehicle = vehicle.ToAutoDiffXd()
+        ad_context = ad_vehicle.CreateDefaultContext()
+        ad_context.SetContinuousState(InitializeAutoDiff(x).ravel())
+        for name, value in (("tow_force", force), ("current", current), ("wave_wrench", wrench)):
+            ad_vehicle.GetInputPort(name).FixValue(ad_context, [AutoDiffXd(v) for v in value])
+        ad_xdot = ExtractValue(ad_vehicle.EvalTimeDerivatives(ad_context).CopyToVector()).ravel()
+        float_xdot = vehicle.EvalTimeDerivatives(contexts[1]).CopyToVector()
+        assert np.allclose(ad_xdot, float_xdot, rtol=1e-12, atol=1e-12 * np.abs(float_xdot).max())
+        ad_mobility = ExtractValue(
+            ad_vehicle.GetOutputPort("tow_point_mobility").Eval(ad_context)
+        ).ravel()
+        assert np.allclose(ad_mobility, got, rtol=1e-12, atol=1e-15)
+    feedthrough = vehicle.HasDirectFeedthrough(
+        vehicle.GetInputPort("wave_wrench").get_index(),
+        vehicle.GetOutputPort("tow_point_mobility").get_index(),
+    )
+    assert feedthrough
+    for out in ("state", "tow_point_kinematics", "actuator_state"):
+        assert not vehicle.HasDirectFeedthrough(
+            vehicle.GetInputPort("wave_wrench").get_index(), vehicle.GetOutputPort(out).get_index()
+        )
+
+
+def test_add_hull_wave_loads_needs_the_wave_wrench_input():
+    builder = DiagramBuilder()
+    vehicle = builder.AddNamedSystem("towing", MarineVehicle(VehicleParams.towing_vehicle()))
+    with pytest.raises(ValueError, match="wave_wrench_input=True"):
+        add_hull_wave_loads(builder, vehicle, _regular(100.0, HEAD_SEA)[1])
+
+
+# ---- the towing vehicle in a JONSWAP sea --------------------------------------------------
+
+
+def test_towing_vehicle_in_a_head_sea_heaves_and_pitches_as_the_froude_krylov_estimate():
+    params = VehicleParams.towing_vehicle()
+    field = WaveField.irregular(IrregularSeaParams(spectrum=TEST_SEA, direction=HEAD_SEA), WATER)
+    vehicle = MarineVehicle(params, WATER, wave_wrench_input=True)
+    times, x, trim, _ = _autopilot_run(vehicle, field, duration=60.0)
+    heave, pitch = x[2] - 3.0, x[4] - trim.pitch
+    assert np.all(np.isfinite(x))
+    assert np.max(np.abs(heave)) < 2.0 and np.max(np.abs(pitch)) < math.radians(20.0)
+    settled = times >= 10.0
+    heave_std, pitch_std = np.std(heave[settled]), np.std(pitch[settled])
+    # the estimate, per component at its encounter frequency w_e = w + k U (head sea):
+    # heave, inertia-dominated (submerged, no heave stiffness): rho V (1 + C_a) a w^2
+    # e^{-kd} / ((m + m_a) w_e^2); pitch: the first moment of the strips' force,
+    # rho (1 + C_a) a w^2 e^{-kd} k sum V_s x_s^2, over |W BG - (I_yy + I_a) w_e^2|;
+    # neither holds the autopilot, the lift nor the Munk moment
+    a, omega, k = field.amplitudes, field.frequencies, field.wavenumbers
+    encounter = omega + k * 2.0
+    inertia_force = RHO * 2.0 * a * omega**2 * np.exp(-k * 3.0)
+    heave_estimate = math.sqrt(
+        0.5
+        * np.sum(
+            (params.displaced_volume * inertia_force / (vehicle.mass_matrix[2, 2] * encounter**2))
+            ** 2
+        )
+    )
+    loads = StripWaveLoads(field, params, WATER)
+    second_moment = np.sum(loads.strip_volume * loads.station**2)
+    restoring = params.mass * WATER.gravity * params.center_of_mass[2]
+    pitch_estimate = math.sqrt(
+        0.5
+        * np.sum(
+            (
+                inertia_force
+                * k
+                * second_moment
+                / np.abs(restoring - vehicle.mass_matrix[4, 4] * encounter**2)
+            )
+            ** 2
+        )
+    )
+    print(
+        f"heave std {heave_std:.3f} m (estimate {heave_estimate:.3f}), pitch std "
+        f"{math.degrees(pitch_std):.2f} deg (estimate {math.degrees(pitch_estimate):.2f})"
+    )
+    # measured 0.368 m against 0.261 m and 3.72 deg against 2.23 deg: the autopilot's
+    # depth and pitch loops add to the motion near their natural frequencies
+    assert 0.5 < heave_std / heave_estimate < 2.0
+    assert 0.5 < pitch_std / pitch_estimate < 2.5
+
+
+# ---- identification -------------------------------------------------------------------------
+
+
+def _run_stand_in(model, sea: IrregularSeaParams, duration: float, warmup: float = 60.0):
+    """wave_motion_system(model) driven by EncounteredElevation on x = 2 t, sampled."""
+    from pydrake.systems.primitives import TrajectorySource
+    from pydrake.trajectories import PiecewisePolynomial
+
+    from tow_drake.sea.ship_motion import wave_motion_system
+
+    end = warmup + duration
+    builder = DiagramBuilder()
+    track = builder.AddSystem(
+        TrajectorySource(
+            PiecewisePolynomial.FirstOrderHold(
+                [0.0, end], np.array([[0.0, 2.0 * end], [0, 0], [3, 3]])
+            )
+        )
+    )
+    elevation = builder.AddSystem(EncounteredElevation(WaveField.irregular(sea, WATER)))
+    response = builder.AddSystem(wave_motion_system(model))
+    builder.Connect(track.get_output_port(), elevation.GetInputPort("position"))
+    builder.Connect(elevation.GetOutputPort("elevation"), response.get_input_port())
+    logger = LogVectorOutput(response.get_output_port(), builder, model.dt)
+    simulator = Simulator(builder.Build())
+    ResetIntegratorFromFlags(simulator, "runge_kutta5", model.dt)
+    simulator.get_mutable_integrator().set_target_accuracy(1e-6)
+    simulator.AdvanceTo(end)
+    log = logger.FindLog(simulator.get_context())
+    return log.data().T[log.sample_times() >= warmup - 1e-9]
+
+
+BOW_SEA = 0.75 * math.pi  # waves from the north-west, 45 deg on the port bow
+RECORD = dict(duration=400.0)
+
+
+@pytest.mark.slow
+def test_identified_wave_response_predicts_another_seed():
+    sea = IrregularSeaParams(spectrum=TEST_SEA, direction=BOW_SEA, seed=0)
+    model = identify_vehicle_wave_response(sea, orders=range(4, 10), **RECORD)
+    assert model.is_stable()
+    assert model.info["record_seed"] == 1  # not the sea of the run (seed 0)
+    validation = sample_vehicle_wave_record(dataclasses.replace(sea, seed=2), **RECORD)
+    motion = validation.y_clean - validation.y_clean.mean(axis=0)
+    _, fit, _ = compare(model, validation.u, motion)
+    print(
+        f"order {model.order} (feedthrough {model.info['feedthrough']}), validation fits "
+        f"(heave, roll, pitch) {np.round(fit, 1)} %, mean offset "
+        f"{np.round(model.info['mean_offset'], 4)}"
+    )
+    # measured: heave 80 %, pitch 76 %; the linear model is limited by the autopilot's fins
+    # reaching their angle and rate limits in this sea (about 90 % at Hs 0.5 m) and by the
+    # causal form of a response the bow feels before the origin
+    assert fit[0] >= 72.0 and fit[2] >= 70.0
+    # the stand-in: the elevation met on the calm-water track x = U t, into the model's
+    # continuous Drake form (outputs and their rates), started at rest
+    stand_in = _run_stand_in(model, dataclasses.replace(sea, seed=2), RECORD["duration"])
+    settled = slice(int(60.0 / model.dt), None)
+    stand_in_fit = fit_percent(motion[settled], stand_in[settled, :3])
+    std_ratio = np.std(stand_in[settled, :3], axis=0) / np.std(motion[settled], axis=0)
+    print(f"stand-in fits {np.round(stand_in_fit, 1)} %, std ratios {np.round(std_ratio, 3)}")
+    # the vehicle wanders metres off its track over minutes, so the stand-in loses some of
+    # the phase, not the size of the heave and pitch (measured: fits 66 % and 68 %, std
+    # within 7 %; its roll, driven through sway and yaw, fares worse: fit 17 %, std +38 %)
+    assert np.all(np.abs(std_ratio[[0, 2]] - 1.0) < 0.15)
+    assert stand_in_fit[0] >= 60.0 and stand_in_fit[2] >= 60.0

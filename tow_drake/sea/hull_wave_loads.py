@@ -1,0 +1,775 @@
+"""Wave loads on a submerged slender hull, strip by strip, and the vehicle's wave response.
+
+A long-crested linear deep-water wave field (:class:`~tow_drake.sea.waves.WaveField`)
+acts on the hull strips of :class:`~tow_drake.vehicles.hull.HullModel` (the Gauss points
+the vehicle's drag and buoyancy use) at their CURRENT world positions, so that a vehicle
+under way meets the waves at its encounter frequency without any further modelling.
+
+Wave kinematics
+---------------
+The elevation (positive up) is zeta = sum_i a_i cos(psi_i), psi_i = omega_i t + eps_i -
+k_i (x cos(mu) + y sin(mu)), with (x, y) world NED and mu the direction the waves travel
+in, from north toward east (the convention of :mod:`tow_drake.sea.waves`, there relative
+to the body x of a ship heading north). At depth d (m, +down) the water particle
+acceleration of the undisturbed wave is
+
+    a_h = -a omega^2 e^{-k d} sin(psi)    along the travel direction (cos mu, sin mu, 0),
+    a_z = +a omega^2 e^{-k d} cos(psi)    downward (NED z),
+
+the gradient of the dynamic pressure p = rho g a e^{-k d} cos(psi): a_w = -grad(p) / rho.
+
+Loads
+-----
+A strip s at body station x_s on the hull axis, of displaced volume V_s (its geometric
+volume pi R^2 ds times the hull's ``buoyancy_scale``, as its buoyancy), at world position
+p_s = p_0 + R_nb (x_s, 0, 0), carries in body axes (a_b = R_nb^T a_w at p_s)
+
+    f_s = rho V_s [a_b,x, (1 + C_a) a_b,y, (1 + C_a) a_b,z]
+
+- rho V_s a_w is the Froude-Krylov force: minus the integral of the incident pressure over
+  the strip's surface, -int grad(p) dV. Summed over a closed submerged hull it is the
+  exact linear Froude-Krylov force (Gauss's theorem); sampling a_w on the axis is exact
+  for a circular section in a beam wave (grad(p) is harmonic in the section's plane: its
+  mean over the disc is its value at the centre) and within 1 + (k R)^2 / 8 otherwise.
+- C_a rho V_s a_w,normal is INCLUDED: the diffraction (added-mass) part of the inertia
+  force on the strip in G.I. Taylor's long-wave form, the inertia term of Morison's
+  equation (its other part, -C_a rho V_s times the body's own acceleration, is the
+  vehicle's added mass M_A). C_a is the section's transverse added-mass coefficient,
+  1 for a circle (strip theory; ``added_mass_coefficient``, 0 gives the pure
+  Froude-Krylov force). Axially no diffraction term is applied (X_udot / (rho V) is
+  about 3 % for the towing vehicle).
+
+The wrench about the body origin is [F, sum_s (x_s, 0, 0) x f_s] = [F_x, F_y, F_z, 0,
+-sum x_s f_s,z, sum x_s f_s,y]: a wave gives no roll moment about the axis of an
+axisymmetric hull. A strip that pierces the calm surface (z = 0) carries its submerged
+fraction (:func:`~tow_drake.vehicles.hull.submerged_fraction`, as its buoyancy) with the
+decay of a strip at the surface, e^{-k max(d, 0)}.
+
+Neglected: radiation damping and its memory (the waves the vehicle makes; its added mass
+stays the infinite-frequency M_A of deep water), second-order wave drift forces, the
+orbital velocity in the crossflow drag and the lift (the drag sees the current only), the
+change of the wetted hull with the wave elevation (the free surface piercing: buoyancy
+and the fractions above use the calm surface), the fins' wave loads and the diffraction
+of the waves by the hull beyond Taylor's long-wave term (valid for k R << 1).
+
+Evaluation
+----------
+The loads reduce to two complex sums, T_j = sum_s V_s x_s^j sum_i a_i omega_i^2
+e^{-k_i d_s} e^{i psi_i(p_s)} (j = 0, 1): a_w summed over the strips (the force) and its
+first moment along the hull (the moments). With the hull fully under the calm surface
+d_s = z_0 - sin(theta) x_s and the phase are linear in x_s, so
+
+    T_j = sum_i P_i sum_n (-q_i)^n / n! sum_s V_s x_s^(n + j),
+    P_i = a_i omega_i^2 e^{-k_i z_0 + i (omega_i t + eps_i - k_i X_0)},
+    q_i = k_i (R_31 + i (R_11 cos mu + R_21 sin mu)),
+
+the strips entering through their volume moments once and for all: vectorised over the
+components and the terms of the series, which is summed to 1e-16 of its bound (used while
+max_i k_i max_s |x_s| <= :data:`SERIES_ARGUMENT_LIMIT`). Otherwise, and whenever a strip
+pierces the surface, the sums are evaluated directly, vectorised over strips x
+components (the definition; both agree to 1e-12 in ``tests/test_hull_wave_loads.py``).
+
+Identification
+--------------
+:func:`identify_vehicle_wave_response` runs the vehicle under its autopilot (holding
+depth, heading north and speed) in a sea (:func:`sample_vehicle_wave_record`), samples
+the encountered elevation at its origin (input) and its heave, roll and pitch minus their
+calm-water trim (outputs), removes the outputs' wave-induced mean and fits an LTI model
+with :func:`tow_drake.sysid.ssest`, its order chosen by the validation fit. Its Drake
+form for a Diagram is :func:`tow_drake.sea.ship_motion.wave_motion_system` (outputs and
+their rates), driven by :class:`EncounteredElevation` at the stand-in's track point. In
+``tests/test_hull_wave_loads.py`` (the towing vehicle at 2 m/s, 3 m, JONSWAP Hs 2 m,
+Tp 8 s, 45 deg on the bow) the model predicts another seed's heave and pitch with fits of
+80 % and 76 %; driven along the calm-water track it keeps their standard deviations
+within 7 % but loses phase to the vehicle's slow wander off the track (fits 66 %, 68 %).
+
+Symbols
+-------
+==========  ==========================================================  ===========
+symbol      meaning                                                     unit
+==========  ==========================================================  ===========
+a, omega    component amplitude, frequency                              m, rad/s
+k, eps      wavenumber omega^2 / g, phase                               rad/m, rad
+mu          travel direction from north toward east                     rad
+d_s, x_s    strip depth (+down), body station (+forward)                m
+V_s         strip displaced volume                                      m^3
+C_a         transverse added-mass coefficient of a section              -
+R_nb        body-to-NED rotation, entries R_ij (row i, column j)        -
+==========  ==========================================================  ===========
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Iterable
+from typing import TYPE_CHECKING
+
+import numpy as np
+from numpy.typing import ArrayLike
+from pydrake.systems.framework import BasicVector, DiagramBuilder, LeafSystem
+
+from tow_drake._validation import require_non_negative, require_positive, require_vector
+from tow_drake.params import VehicleParams, WaterParams
+from tow_drake.sea.ship_in_waves import NOISE_FRACTION, SAMPLE_PERIOD
+from tow_drake.sea.waves import IrregularSeaParams, WaveField
+from tow_drake.signals import NUM_RIGID_STATES, VehicleState
+from tow_drake.sysid import Record, StateSpaceModel, compare, make_record, ssest
+from tow_drake.vehicles.hull import HullModel, submerged_fraction
+from tow_drake.vehicles.kinematics import rotation_matrix
+
+if TYPE_CHECKING:
+    from tow_drake.control import AutopilotGains
+
+__all__ = [
+    "SERIES_ARGUMENT_LIMIT",
+    "EncounteredElevation",
+    "HullWaveLoads",
+    "StripWaveLoads",
+    "add_hull_wave_loads",
+    "identify_vehicle_wave_response",
+    "sample_vehicle_wave_record",
+]
+
+SERIES_ARGUMENT_LIMIT = 8.0
+"""Largest k_max max|x_s| (-) at which the volume-moment series is used (its terms grow to
+about e^8 / sqrt(2 pi 8) ~ 400 before they fall, costing under three digits)."""
+_SERIES_TOLERANCE = 1e-16  # truncation of the series, relative to its bound
+WAVE_RESPONSE_OUTPUTS = ("heave", "roll", "pitch")
+"""Outputs of :func:`identify_vehicle_wave_response`'s model: deviations from the
+calm-water trim about their mean in the sea (m, rad, rad)."""
+
+
+def _series_length(argument: float) -> int:
+    """Number of terms of sum_n z^n / n! (z = ``argument`` >= 0) leaving a tail below 1e-16 e^-z."""
+    term, count = 1.0, 0
+    while True:
+        count += 1
+        term *= argument / count
+        if count > argument and term / (1.0 - argument / (count + 1)) < _SERIES_TOLERANCE * (
+            math.exp(-argument)
+        ):
+            return count + 1
+
+
+class StripWaveLoads:
+    """Froude-Krylov and Taylor inertia loads of a wave field on a hull's strips (no Drake).
+
+    See the module docstring for the formulation.
+
+    Parameters
+    ----------
+    wave_field : WaveField
+        The waves; their direction mu is a world direction from north toward east (rad).
+    vehicle : VehicleParams
+        The vehicle whose scaled hull (:class:`~tow_drake.vehicles.hull.HullModel`) carries
+        the loads.
+    water : WaterParams, optional
+        Sea water by default; its density (kg/m^3) scales the loads.
+    added_mass_coefficient : float
+        C_a, in [0, inf): the transverse added-mass coefficient of a section (1 for a
+        circle; 0 for the Froude-Krylov force alone). Default 1.
+
+    Attributes
+    ----------
+    hull : HullModel
+    strip_volume : ndarray, shape (n,)
+        V_s (m^3): displaced volume of each strip.
+    uses_series : bool
+        Whether the volume-moment series serves fully submerged states.
+    """
+
+    def __init__(
+        self,
+        wave_field: WaveField,
+        vehicle: VehicleParams,
+        water: WaterParams | None = None,
+        *,
+        added_mass_coefficient: float = 1.0,
+    ) -> None:
+        if not isinstance(wave_field, WaveField):
+            raise ValueError(f"wave_field must be a WaveField, got {type(wave_field)}")
+        if not isinstance(vehicle, VehicleParams):
+            raise ValueError(f"vehicle must be VehicleParams, got {type(vehicle)}")
+        self.wave_field = wave_field
+        self.water = WaterParams() if water is None else water
+        if not isinstance(self.water, WaterParams):
+            raise ValueError(f"water must be WaterParams, got {type(self.water)}")
+        self.density = require_positive("WaterParams.density", self.water.density, "kg/m^3")
+        self.added_mass_coefficient = require_non_negative(
+            "added_mass_coefficient", added_mass_coefficient, "(-)"
+        )
+        self.hull = HullModel.from_params(vehicle, self.water)
+        self.station = np.ascontiguousarray(self.hull.station, dtype=float)
+        self.strip_volume = self.hull.buoyancy_scale * self.hull.strip_volume
+        self._first_moment_volume = self.strip_volume * self.station
+        self._wavenumbers = np.asarray(wave_field.wavenumbers, dtype=float)
+        self._frequencies = np.asarray(wave_field.frequencies, dtype=float)
+        self._phases = np.asarray(wave_field.phases, dtype=float)
+        self._acceleration_amplitudes = (
+            np.asarray(wave_field.amplitudes, dtype=float) * self._frequencies**2
+        )
+        self._direction = np.array([math.cos(wave_field.direction), math.sin(wave_field.direction)])
+        # body-axis factors of the inertia force: Froude-Krylov axially, (1 + C_a) normally
+        normal = 1.0 + self.added_mass_coefficient
+        self._inertia_factors = self.density * np.array([1.0, normal, normal])
+        station_scale = float(np.max(np.abs(self.station)))
+        self._station_reach = station_scale
+        self._largest_radius = float(np.max(self.hull.radius))
+        argument = float(np.max(self._wavenumbers, initial=0.0)) * station_scale
+        self.uses_series = argument <= SERIES_ARGUMENT_LIMIT
+        if self.uses_series:
+            terms = _series_length(argument)
+            scaled = self.station / station_scale
+            powers = scaled[np.newaxis, :] ** np.arange(terms + 1)[:, np.newaxis]
+            # sum_s V_s x_s^j (x_s / x_scale)^n, n = 0 .. terms - 1 (rows), j = 0, 1 (columns)
+            self._moments = np.stack(
+                [
+                    powers[:-1] @ self.strip_volume,
+                    station_scale * (powers[1:] @ self.strip_volume),
+                ],
+                axis=1,
+            )
+            # (k_i x_scale)^n / n!, components x terms
+            factorials = np.cumprod(np.concatenate([[1.0], np.arange(1, terms)]))
+            self._power_table = (
+                np.multiply.outer(self._wavenumbers * station_scale, np.ones(terms))
+                ** np.arange(terms)
+                / factorials
+            )
+            self._series_exponents = np.arange(terms)
+
+    @property
+    def displaced_volume(self) -> float:
+        """sum_s V_s (m^3)."""
+        return float(np.sum(self.strip_volume))
+
+    def _phase_at(self, time: float, along: float) -> np.ndarray:
+        """omega_i t + eps_i - k_i X (rad) at horizontal coordinate X along mu (m)."""
+        return self._frequencies * time + self._phases - self._wavenumbers * along
+
+    def _sums_by_series(self, time: float, state: np.ndarray, rotation: np.ndarray):
+        """(T_0, T_1) by the volume-moment series (the hull fully submerged).
+
+        With c = R_31 + i (R_11 cos mu + R_21 sin mu) (|c| <= 1) common to all components,
+        (-q_i x_s)^n = (-c)^n (k_i x_scale)^n (x_s / x_scale)^n, so T_j = sum_n (-c)^n
+        (P K)_n M_jn with the constant table K_in = (k_i x_scale)^n / n! and moments M.
+        """
+        along = state[0] * self._direction[0] + state[1] * self._direction[1]
+        heading_along = rotation[0, 0] * self._direction[0] + rotation[1, 0] * self._direction[1]
+        phase = self._phase_at(time, along)
+        weights = self._acceleration_amplitudes * np.exp(-self._wavenumbers * state[2])
+        real = (weights * np.cos(phase)) @ self._power_table
+        imaginary = (weights * np.sin(phase)) @ self._power_table
+        powers = np.power(-complex(rotation[2, 0], heading_along), self._series_exponents)
+        return ((real + 1j * imaginary) * powers) @ self._moments
+
+    def _sums_directly(self, time: float, state: np.ndarray, rotation: np.ndarray):
+        """(T_0, T_1) strip by strip (any state; strips piercing the surface weighted)."""
+        positions = state[:3, np.newaxis] + rotation[:, :1] * self.station  # (3, n)
+        depth = positions[2]
+        volume = self.strip_volume
+        first_moment = self._first_moment_volume
+        if np.any(depth < self.hull.radius):
+            fraction = submerged_fraction(depth, self.hull.radius)
+            volume = volume * fraction
+            first_moment = first_moment * fraction
+            depth = np.maximum(depth, 0.0)
+        along = self._direction @ positions[:2]
+        decay = np.exp(np.multiply.outer(depth, -self._wavenumbers))
+        phase = (self._frequencies * time + self._phases) - np.multiply.outer(
+            along, self._wavenumbers
+        )
+        real = (decay * np.cos(phase)) @ self._acceleration_amplitudes
+        imaginary = (decay * np.sin(phase)) @ self._acceleration_amplitudes
+        return np.array(
+            [
+                volume @ real + 1j * (volume @ imaginary),
+                first_moment @ real + 1j * (first_moment @ imaginary),
+            ]
+        )
+
+    def sums(self, time: float, state: ArrayLike, *, method: str = "auto") -> np.ndarray:
+        """(T_0, T_1) of the module docstring (m^3 m/s^2, m^4 m/s^2), complex, shape (2,).
+
+        Parameters
+        ----------
+        time : float
+            t (s).
+        state : array_like, shape (12,)
+            The vehicle's [eta, nu] (:data:`~tow_drake.signals.VehicleState`).
+        method : {"auto", "series", "direct"}
+            "auto": the series when it applies (hull submerged, short waves within
+            :data:`SERIES_ARGUMENT_LIMIT`), else direct.
+        """
+        state = np.asarray(state, dtype=float)
+        rotation = rotation_matrix(state[3], state[4], state[5])
+        return self._sums(time, state, rotation, method)
+
+    def _submerged(self, state: np.ndarray, rotation: np.ndarray) -> bool:
+        """Whether every strip's section lies under the calm surface z = 0."""
+        # the depth of the hull axis is linear along it: a bound first, the strips if needed
+        if state[2] - abs(rotation[2, 0]) * self._station_reach >= self._largest_radius:
+            return True
+        return bool(np.all(state[2] + rotation[2, 0] * self.station >= self.hull.radius))
+
+    def _sums(self, time: float, state: np.ndarray, rotation: np.ndarray, method: str):
+        if method == "auto":
+            method = "series" if self.uses_series and self._submerged(state, rotation) else "direct"
+        elif method not in ("series", "direct"):
+            raise ValueError(f"method must be 'auto', 'series' or 'direct', got {method!r}")
+        elif method == "series" and not self.uses_series:
+            raise ValueError(
+                "the series does not serve this wave field: k_max max|x_s| exceeds "
+                f"SERIES_ARGUMENT_LIMIT = {SERIES_ARGUMENT_LIMIT}"
+            )
+        if method == "series":
+            return self._sums_by_series(time, state, rotation)
+        return self._sums_directly(time, state, rotation)
+
+    def wrench(self, time: float, state: ArrayLike, *, method: str = "auto") -> np.ndarray:
+        """[X, Y, Z, K, M, N] (N, N m): body axes, about the body origin.
+
+        Parameters
+        ----------
+        time : float
+            t (s).
+        state : array_like, shape (12,)
+            [eta, nu] of the vehicle (m, rad, m/s, rad/s); nu is not used.
+        method : {"auto", "series", "direct"}
+            See :meth:`sums`.
+
+        Returns
+        -------
+        ndarray, shape (6,)
+        """
+        state = np.asarray(state, dtype=float)
+        rotation = rotation_matrix(state[3], state[4], state[5])
+        totals = self._sums(time, state, rotation, method)
+        # world accelerations summed: -Im T along the travel direction, Re T downward; in
+        # body axes by R^T, the travel direction's body components first
+        along_body = rotation[0] * self._direction[0] + rotation[1] * self._direction[1]
+        body = np.multiply.outer(along_body, -totals.imag) + np.multiply.outer(
+            rotation[2], totals.real
+        )  # (3, 2): the force sum and its first moment
+        body *= self._inertia_factors[:, np.newaxis]
+        return np.array([body[0, 0], body[1, 0], body[2, 0], 0.0, -body[2, 1], body[1, 1]])
+
+    def elevation(self, time: float, x: float, y: float) -> float:
+        """zeta (m, positive up) at world (x, y) (m) and time (s)."""
+        return float(self.wave_field.elevation(time, x, y))
+
+
+class HullWaveLoads(LeafSystem):
+    """Wave loads on a vehicle's hull strips at their current positions (a Drake system).
+
+    See the module docstring; the loads are :class:`StripWaveLoads`.
+
+    .. pydrake_system::
+
+        name: HullWaveLoads
+        input_ports:
+        - vehicle_state
+        output_ports:
+        - wave_wrench
+        - elevation
+
+    Ports
+    -----
+    vehicle_state : input, size 12
+        The vehicle's ``state`` [eta, nu] (:data:`~tow_drake.signals.VehicleState`).
+    wave_wrench : output, size 6
+        [X, Y, Z, K, M, N] in body axes, about the body origin (N, N m): what
+        ``MarineVehicle``'s ``wave_wrench`` input takes.
+    elevation : output, size 1
+        Wave elevation at the vehicle's origin (m, positive up): the encountered wave.
+
+    Both outputs depend on time and ``vehicle_state`` (direct feedthrough); the vehicle's
+    ``state`` output depends on its state only, so the loop is not algebraic.
+
+    Parameters
+    ----------
+    wave_field : WaveField
+    vehicle : VehicleParams
+        The vehicle the loads act on (its hull's strips).
+    water : WaterParams, optional
+        Default sea water.
+    added_mass_coefficient : float
+        C_a in [0, inf) (default 1), see :class:`StripWaveLoads`.
+    """
+
+    def __init__(
+        self,
+        wave_field: WaveField,
+        vehicle: VehicleParams,
+        water: WaterParams | None = None,
+        *,
+        added_mass_coefficient: float = 1.0,
+    ) -> None:
+        super().__init__()
+        self.loads = StripWaveLoads(
+            wave_field, vehicle, water, added_mass_coefficient=added_mass_coefficient
+        )
+        self._state_input = self.DeclareVectorInputPort("vehicle_state", NUM_RIGID_STATES)
+        prerequisites = {
+            self.time_ticket(),
+            self.input_port_ticket(self._state_input.get_index()),
+        }
+        self.DeclareVectorOutputPort(
+            "wave_wrench", 6, self._calc_wave_wrench, prerequisites_of_calc=prerequisites
+        )
+        self.DeclareVectorOutputPort(
+            "elevation", 1, self._calc_elevation, prerequisites_of_calc=prerequisites
+        )
+
+    def _calc_wave_wrench(self, context, output: BasicVector) -> None:
+        state = self._state_input.Eval(context)
+        output.SetFromVector(self.loads.wrench(context.get_time(), state))
+
+    def _calc_elevation(self, context, output: BasicVector) -> None:
+        state = self._state_input.Eval(context)
+        output.SetAtIndex(0, self.loads.elevation(context.get_time(), state[0], state[1]))
+
+
+class EncounteredElevation(LeafSystem):
+    """Wave elevation at a moving point: zeta(x, y, t) of a :class:`WaveField`.
+
+    .. pydrake_system::
+
+        name: EncounteredElevation
+        input_ports:
+        - position
+        output_ports:
+        - elevation
+
+    ``position`` (3, m, world NED; z is not used); ``elevation`` (1, m, positive up), with
+    direct feedthrough.
+    """
+
+    def __init__(self, wave_field: WaveField) -> None:
+        super().__init__()
+        if not isinstance(wave_field, WaveField):
+            raise ValueError(f"wave_field must be a WaveField, got {type(wave_field)}")
+        self.wave_field = wave_field
+        self._position_input = self.DeclareVectorInputPort("position", 3)
+        self.DeclareVectorOutputPort(
+            "elevation",
+            1,
+            self._calc_elevation,
+            prerequisites_of_calc={
+                self.time_ticket(),
+                self.input_port_ticket(self._position_input.get_index()),
+            },
+        )
+
+    def _calc_elevation(self, context, output: BasicVector) -> None:
+        position = self._position_input.Eval(context)
+        zeta = self.wave_field.elevation(context.get_time(), position[0], position[1])
+        output.SetAtIndex(0, float(zeta))
+
+
+def add_hull_wave_loads(
+    builder: DiagramBuilder,
+    vehicle_system,
+    wave_field: WaveField,
+    water: WaterParams | None = None,
+    *,
+    added_mass_coefficient: float = 1.0,
+) -> HullWaveLoads:
+    """Add :class:`HullWaveLoads` for ``vehicle_system`` and wire it both ways.
+
+    ``vehicle_system.state`` -> ``vehicle_state``; ``wave_wrench`` ->
+    ``vehicle_system.wave_wrench``. The system is named ``"<vehicle name>_wave_loads"``.
+
+    Parameters
+    ----------
+    builder : DiagramBuilder
+        Holds ``vehicle_system``.
+    vehicle_system : MarineVehicle
+        Built with ``wave_wrench_input=True``.
+    wave_field : WaveField
+    water : WaterParams, optional
+        Default: the vehicle's own water.
+    added_mass_coefficient : float
+        C_a, see :class:`StripWaveLoads`.
+
+    Returns
+    -------
+    HullWaveLoads
+
+    Raises
+    ------
+    ValueError
+        If the vehicle has no ``wave_wrench`` input.
+    """
+    if not vehicle_system.HasInputPort("wave_wrench"):
+        raise ValueError(
+            f"vehicle_system '{vehicle_system.get_name()}' has no wave_wrench input: build it "
+            "with MarineVehicle(params, water, wave_wrench_input=True)"
+        )
+    water = vehicle_system.water if water is None else water
+    loads = builder.AddNamedSystem(
+        f"{vehicle_system.get_name()}_wave_loads",
+        HullWaveLoads(
+            wave_field,
+            vehicle_system.params,
+            water,
+            added_mass_coefficient=added_mass_coefficient,
+        ),
+    )
+    builder.Connect(vehicle_system.GetOutputPort("state"), loads.GetInputPort("vehicle_state"))
+    builder.Connect(loads.GetOutputPort("wave_wrench"), vehicle_system.GetInputPort("wave_wrench"))
+    return loads
+
+
+def sample_vehicle_wave_record(
+    sea: IrregularSeaParams,
+    vehicle: VehicleParams | None = None,
+    water: WaterParams | None = None,
+    *,
+    speed: float = 2.0,
+    depth: float = 3.0,
+    tow_force: ArrayLike | None = None,
+    gains: AutopilotGains | None = None,
+    duration: float = 600.0,
+    warmup: float = 60.0,
+    sample_period: float = SAMPLE_PERIOD,
+    noise_fraction: float = NOISE_FRACTION,
+    rng: np.random.Generator | None = None,
+    integrator: str = "runge_kutta5",
+    accuracy: float = 1e-4,
+    name: str = "vehicle in waves",
+) -> Record:
+    """Simulate a vehicle running straight in a sea and sample its wave response.
+
+    The vehicle (with :class:`HullWaveLoads`) heads north at ``speed`` and ``depth`` under
+    a :class:`~tow_drake.control.PdAutopilot` (its reference constant: the depth, heading
+    0 and the trim's body surge u, so that in calm water the run is steady), optionally pulled
+    by a constant ``tow_force`` at its tow point (a steady cable's pull), from its
+    calm-water trim (:func:`~tow_drake.vehicles.trim_straight_run`, the autopilot's
+    integrators preloaded). After ``warmup`` (the wave-induced mean pitch builds up over
+    about 50 s) the encountered elevation at the vehicle's origin (the ``elevation`` of
+    :class:`HullWaveLoads`; the input) and heave z - depth, roll phi and pitch theta -
+    theta_trim (the outputs) are sampled; the outputs get white measurement noise of
+    ``noise_fraction`` of their standard deviations.
+
+    Parameters
+    ----------
+    sea : IrregularSeaParams
+        The sea (direction from north toward east: pi is a head sea); its seed sets the
+        phases.
+    vehicle : VehicleParams, optional
+        Default :meth:`VehicleParams.towing_vehicle`; it needs a propeller.
+    water : WaterParams, optional
+        Default still sea water.
+    speed : float
+        Speed over ground (m/s), in (0, inf). Default 2.
+    depth : float
+        Depth of the body origin (m), in (0, inf). Default 3.
+    tow_force : array_like, shape (3,), optional
+        Constant force at the tow point, world NED (N). Default none.
+    gains : AutopilotGains, optional
+        The autopilot's gains (default :class:`~tow_drake.control.AutopilotGains`).
+    duration : float
+        Recorded time (s), in (0, inf). Default 600.
+    warmup : float
+        Simulated time before the record starts (s), in [0, inf). Default 60.
+    sample_period : float
+        Sampling (s), in (0, inf); also the integrator's largest step. Default 0.5 (the
+        identification records' :data:`~tow_drake.sea.ship_in_waves.SAMPLE_PERIOD`).
+    noise_fraction : float
+        Output noise std over output std, in [0, inf). Default 0.02
+        (:data:`~tow_drake.sea.ship_in_waves.NOISE_FRACTION`).
+    rng : numpy.random.Generator, optional
+        Source of the noise (default ``default_rng(sea.seed)``).
+    integrator, accuracy
+        Drake integrator name (``ResetIntegratorFromFlags``) and target accuracy. Default
+        ``runge_kutta5`` at 1e-4: in a Hs 2 m sea its outputs lie within 2e-4 of their
+        standard deviations of a ``runge_kutta3`` run at 1e-6 (100 s), far inside the
+        noise, at a seventh of the cost.
+    name : str
+        The record's name.
+
+    Returns
+    -------
+    Record
+        u (N, 1) elevation (m); y (N, 3) heave (m), roll, pitch (rad); times from 0 (s).
+    """
+    from pydrake.systems.analysis import ResetIntegratorFromFlags, Simulator
+    from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput
+
+    from tow_drake.control import PdAutopilot
+    from tow_drake.control.trim import ControllerTrim
+    from tow_drake.vehicles import MarineVehicle, trim_straight_run
+
+    if not isinstance(sea, IrregularSeaParams):
+        raise ValueError(f"sea must be IrregularSeaParams, got {type(sea)}")
+    speed = require_positive("speed", speed, "m/s")
+    depth = require_positive("depth", depth, "m")
+    duration = require_positive("duration", duration, "s")
+    warmup = require_non_negative("warmup", warmup, "s")
+    sample_period = require_positive("sample_period", sample_period, "s")
+    noise_fraction = require_non_negative("noise_fraction", noise_fraction, "(-)")
+    vehicle = VehicleParams.towing_vehicle() if vehicle is None else vehicle
+    water = WaterParams() if water is None else water
+    force = None if tow_force is None else require_vector("tow_force", tow_force, 3, "N")
+    rng = np.random.default_rng(sea.seed) if rng is None else rng
+
+    builder = DiagramBuilder()
+    plant = builder.AddNamedSystem("vehicle", MarineVehicle(vehicle, water, wave_wrench_input=True))
+    wave_field = WaveField.irregular(sea, water)
+    loads = add_hull_wave_loads(builder, plant, wave_field, water)
+    pilot = builder.AddNamedSystem("autopilot", PdAutopilot.for_vehicle(plant, gains))
+    trim = trim_straight_run(MarineVehicle(vehicle, water), speed, depth, tow_force=force)
+    surge = float(trim.nu[0])  # the autopilot holds the body surge u = U cos(theta_trim)
+    reference = builder.AddNamedSystem(
+        "reference", ConstantVectorSource(np.array([depth, 0.0, surge]))
+    )
+    builder.Connect(plant.GetOutputPort("state"), pilot.GetInputPort("vehicle_state"))
+    builder.Connect(reference.get_output_port(), pilot.GetInputPort("reference"))
+    builder.Connect(pilot.GetOutputPort("actuator_command"), plant.GetInputPort("actuator_command"))
+    if force is not None:
+        pull = builder.AddNamedSystem("tow_force", ConstantVectorSource(force))
+        builder.Connect(pull.get_output_port(), plant.GetInputPort("tow_force"))
+    elevation_log = LogVectorOutput(loads.GetOutputPort("elevation"), builder, sample_period)
+    state_log = LogVectorOutput(plant.GetOutputPort("state"), builder, sample_period)
+    diagram = builder.Build()
+
+    simulator = Simulator(diagram)
+    context = simulator.get_mutable_context()
+    plant.set_state(plant.GetMyMutableContextFromRoot(context), trim.eta, trim.nu, trim.command)
+    pilot.set_trim(
+        pilot.GetMyMutableContextFromRoot(context),
+        ControllerTrim(
+            pitch=trim.pitch,
+            fin=trim.stern_plane,
+            surge=surge,
+            thrust=trim.thrust,
+            speed_command=surge,
+        ),
+    )
+    ResetIntegratorFromFlags(simulator, integrator, sample_period)
+    simulator.get_mutable_integrator().set_target_accuracy(accuracy)
+    simulator.AdvanceTo(warmup + duration)
+    elevation = elevation_log.FindLog(context)
+    times = elevation.sample_times()
+    keep = times >= warmup - 1e-9
+    states = VehicleState(state_log.FindLog(context).data()[:, keep])
+    outputs = np.column_stack([states.z - depth, states.phi, states.theta - trim.pitch])
+    return make_record(
+        name, times[keep] - times[keep][0], elevation.data()[0, keep], outputs, rng, noise_fraction
+    )
+
+
+def _has_continuous_equivalent(model: StateSpaceModel) -> bool:
+    """Stable, no pole on (-1, 0] of the real axis (the principal logarithm is real)."""
+    poles = model.poles()
+    on_negative_axis = (np.abs(poles.imag) <= 1e-12 * np.maximum(np.abs(poles), 1.0)) & (
+        poles.real <= 0.0
+    )
+    return model.is_stable() and not bool(np.any(on_negative_axis))
+
+
+def identify_vehicle_wave_response(
+    sea: IrregularSeaParams,
+    vehicle: VehicleParams | None = None,
+    water: WaterParams | None = None,
+    *,
+    seed: int | None = None,
+    orders: Iterable[int] = range(2, 11),
+    order_tolerance: float = 1.0,
+    **record_options,
+) -> StateSpaceModel:
+    """An LTI model: encountered elevation (m) -> [heave (m), roll, pitch (rad)] deviations.
+
+    Samples a record with :func:`sample_vehicle_wave_record` in ``sea`` with the phases of
+    ``seed`` (default ``sea.seed + 1``, so that the record is not the sea of the run the
+    model stands in for) and removes each output's mean over the record: the wave-induced
+    mean offset (second order in the wave height, about 1 deg of pitch at Hs 2 m) is no
+    output of a linear model of the elevation; it is kept in ``info["mean_offset"]``.
+    Identifies a model on the first half with :func:`tow_drake.sysid.ssest` at each of
+    ``orders``, with and without feedthrough, judges each by its fit on the second half
+    (:func:`tow_drake.sysid.compare`, initial state estimated; the mean over the three
+    outputs) and returns the lowest order within ``order_tolerance`` points of the best
+    among the admissible ones: stable, and with no pole on the negative real axis, so
+    that the continuous equivalent a Diagram uses
+    (:func:`tow_drake.sea.ship_motion.wave_motion_system`) exists. (With feedthrough the
+    estimator likes a pole near -0.9, a sample-rate lead standing for the bow meeting the
+    wave before the origin; without it such poles appear less often.)
+
+    Parameters
+    ----------
+    sea : IrregularSeaParams
+    vehicle, water
+        As :func:`sample_vehicle_wave_record`.
+    seed : int, optional
+        Seed of the record's phases.
+    orders : iterable of int
+        Candidate orders, each >= 1. Default 2 .. 10.
+    order_tolerance : float
+        Points of validation fit (%) a lower order may give up, in [0, inf). Default 1.
+    **record_options
+        ``speed``, ``depth``, ``tow_force``, ``gains``, ``duration``, ``warmup``,
+        ``sample_period``, ``noise_fraction``, ``integrator``, ``accuracy`` of
+        :func:`sample_vehicle_wave_record`.
+
+    Returns
+    -------
+    StateSpaceModel
+        Input elevation (m); outputs heave (m), roll, pitch (rad) about their means
+        (:data:`WAVE_RESPONSE_OUTPUTS`); sample period ``sample_period``. ``info`` adds
+        ``validation_fit_percent`` (per output, of the chosen model), ``order_fits``
+        ((order, feedthrough) -> mean validation fit, %), ``feedthrough``, ``outputs``,
+        ``mean_offset`` (per output: its mean deviation from the calm-water trim in the
+        record, m, rad, rad) and ``record_seed``.
+
+    Raises
+    ------
+    ValueError
+        Bad arguments, or no candidate gives an admissible model.
+    """
+    if not isinstance(sea, IrregularSeaParams):
+        raise ValueError(f"sea must be IrregularSeaParams, got {type(sea)}")
+    order_tolerance = require_non_negative("order_tolerance", order_tolerance, "%")
+    candidates = sorted({int(order) for order in orders})
+    if not candidates or candidates[0] < 1:
+        raise ValueError(f"orders must be integers in [1, inf), got {list(orders)!r}")
+    record_seed = sea.seed + 1 if seed is None else int(seed)
+    record = sample_vehicle_wave_record(
+        dataclasses.replace(sea, seed=record_seed), vehicle, water, **record_options
+    )
+    dt = float(record.times[1] - record.times[0])
+    mean_offset = record.y.mean(axis=0)
+    half = record.half
+    outputs = record.y - mean_offset
+    models, fits = {}, {}
+    for order in candidates:
+        for feedthrough in (True, False):
+            with np.errstate(all="ignore"):
+                model = ssest(record.u[:half], outputs[:half], order, dt, feedthrough=feedthrough)
+                _, fit, _ = compare(model, record.u[half:], outputs[half:])
+            models[order, feedthrough] = model
+            fits[order, feedthrough] = np.asarray(fit, dtype=float)
+    mean_fits = {key: float(np.mean(fit)) for key, fit in fits.items()}
+    admissible = [key for key in models if _has_continuous_equivalent(models[key])]
+    if not admissible:
+        raise ValueError(
+            f"no candidate of orders {candidates} gave a stable model without poles on the "
+            f"negative real axis (validation fits {mean_fits}); try other orders or a longer "
+            "record"
+        )
+    best = max(mean_fits[key] for key in admissible)
+    chosen = min(
+        (key for key in admissible if mean_fits[key] >= best - order_tolerance),
+        key=lambda key: (key[0], -mean_fits[key]),
+    )
+    model = models[chosen]
+    model.info.update(
+        validation_fit_percent=fits[chosen].tolist(),
+        order_fits=mean_fits,
+        feedthrough=chosen[1],
+        outputs=list(WAVE_RESPONSE_OUTPUTS),
+        mean_offset=mean_offset.tolist(),
+        record_seed=record_seed,
+    )
+    return model
