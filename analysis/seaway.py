@@ -26,9 +26,14 @@ with the waves at full height). What is computed:
   :func:`tow_drake.sysid.n4sid` (both records band-passed by one zero-phase filter about
   the heave's band; order by validation fit on the record's second half) and
   from the linearisation (:func:`~tow_drake.linearization.linearize_tow_system` of the same
-  tow from a prescribed track, input ``towing_depth_command``, which on a track is the
-  tow-point depth); the run's tow point also surges and sways a little with the ship's
-  pitch and roll, which the single-input transfer leaves out;
+  ship tow in still water, inputs the ship's heave, roll and pitch with their rates folded
+  in, :data:`~tow_drake.linearization.SHIP_MOTION_RATES`: its heave column is the
+  tow-point heave transfer, the tow point then moving purely vertically); the run's tow
+  point also surges and sways with the ship's pitch and roll, which the single-input
+  transfer leaves out, so the sharper check is the linear model's prediction of the
+  towfish depth from the run's logged heave, roll and pitch (all three inputs) against the
+  run's towfish depth, band-passed as the identification, as a fit (%), beside the
+  prediction by the heave column alone from the tow-point heave;
 - cable tension at both ends (the tension at the first and last Gauss points,
   :func:`~tow_drake.sea.spectra.tension_statistics`: mean, standard deviation, extremes,
   slack events below 0 N);
@@ -64,15 +69,14 @@ import numpy as np
 from tow_drake import sysid
 from tow_drake.io.markdown import markdown_table
 from tow_drake.io.results import write_results
-from tow_drake.linearization import linearize_tow_system
-from tow_drake.scenarios import (
-    Scenario,
-    Schedule,
-    build_tow_system,
-    set_initial_state,
-    simulate,
-    solve_statics,
+from tow_drake.linearization import (
+    SHIP_MOTION_INPUTS,
+    SHIP_MOTION_RATES,
+    LinearModel,
+    linearize_tow_system,
+    steady_tow_system,
 )
+from tow_drake.scenarios import Scenario, Schedule, simulate
 from tow_drake.scenarios.run import TowRun
 from tow_drake.sea.spectra import (
     estimate_spectrum,
@@ -216,29 +220,57 @@ def identified_against_true(true: TowRun, identified: TowRun, settle: float) -> 
     }
 
 
-def linearised_transfer(run: TowRun):
-    """The linear tow-point depth -> towfish depth model of the run's steady tow.
+def linearised_transfer(run: TowRun) -> LinearModel:
+    """The linear ship-motion -> towfish depth model of the run's steady tow.
 
-    The same tow from a prescribed track at the run's steady tow-point depth, still water,
-    no guidance; neutral modes removed.
+    The run's ship tow in still water (``sea`` None: no wave motion, the operating point),
+    no guidance, its heading held at the run's initial heading (without a current the
+    model does not depend on the heading), linearised with the six wave-motion inputs
+    (:data:`~tow_drake.linearization.SHIP_MOTION_INPUTS`) and its value and rate inputs
+    folded (:meth:`~tow_drake.linearization.LinearModel.fold_rate_inputs`: H = H_value +
+    s H_rate), neutral modes removed. Inputs ``ship_heave`` (m, +down), ``ship_roll``,
+    ``ship_pitch`` (rad); output ``towfish_depth`` (m). With roll and pitch zero the tow
+    point moves by the heave alone, vertically: the ``ship_heave`` column is the
+    tow-point heave transfer.
+
+    Raises
+    ------
+    ValueError
+        If the run's towing end is not the ship.
     """
     s = run.scenario
-    track = dataclasses.replace(
-        s,
-        towing_end="track",
-        sea=None,
-        guidance=None,
-        heading=Schedule.constant(0.0),
-        towing_depth=float(run.statics.tow_point[2]),
+    if s.towing_end != "ship":
+        raise ValueError(
+            f"linearised_transfer needs a run towed by the ship, got towing_end {s.towing_end!r}"
+        )
+    still = dataclasses.replace(
+        s, sea=None, guidance=None, heading=Schedule.constant(s.heading.value(0.0))
     )
-    statics = solve_statics(track)
-    system = build_tow_system(track, towfish_depth=statics.towed_depth)
-    context = system.diagram.CreateDefaultContext()
-    set_initial_state(system, context, statics)
+    _, system, context = steady_tow_system(still)
     model = linearize_tow_system(
-        system, context, inputs=["towing_depth_command"], outputs=["towfish_depth"]
+        system,
+        context,
+        inputs=[name for name, _ in SHIP_MOTION_INPUTS],
+        outputs=["towfish_depth"],
     )
-    return model.without_neutral_modes()
+    return model.without_neutral_modes().fold_rate_inputs(SHIP_MOTION_RATES)
+
+
+def wave_band_filter(dt: float, band: tuple[float, float]):
+    """The zero-phase band-pass of the transfer study: ``x -> filtered x - mean x``.
+
+    Butterworth of order :data:`PREFILTER_ORDER` (forward and backward), pass band
+    ``band`` (rad/s) widened :data:`PREFILTER_WIDENING` times each side, its upper edge at
+    most 0.95 of the Nyquist frequency of the sample period ``dt`` (s).
+    """
+    from scipy.signal import butter, sosfiltfilt
+
+    low, high = band[0] / PREFILTER_WIDENING, band[1] * PREFILTER_WIDENING
+    nyquist = math.pi / dt
+    sos = butter(
+        PREFILTER_ORDER, [low / nyquist, min(high / nyquist, 0.95)], "bandpass", output="sos"
+    )
+    return lambda x: sosfiltfilt(sos, np.asarray(x) - np.mean(x))
 
 
 def identified_transfer(
@@ -246,23 +278,16 @@ def identified_transfer(
 ) -> tuple[sysid.StateSpaceModel, float]:
     """n4sid of tow-point heave -> towfish depth on the run's record; its validation fit.
 
-    Both records pass the same zero-phase band-pass filter (Butterworth, order
-    :data:`PREFILTER_ORDER`, :data:`PREFILTER_WIDENING` times wider than ``band`` each
-    side): one filter on input and output leaves their transfer unchanged, and it removes
-    what the tow-point heave does not cause at wave frequencies (the slow depth changes of
-    the course change, the controller's drift), which would otherwise dominate the fit.
+    Both records pass the same zero-phase band-pass filter (:func:`wave_band_filter`):
+    one filter on input and output leaves their transfer unchanged, and it removes what
+    the tow-point heave does not cause at wave frequencies (the slow depth changes of the
+    course change, the controller's drift), which would otherwise dominate the fit.
     """
-    from scipy.signal import butter, sosfiltfilt
-
     s = response_signals(run, settle)
     dt = float(np.mean(np.diff(s["time"])))
-    low, high = band[0] / PREFILTER_WIDENING, band[1] * PREFILTER_WIDENING
-    nyquist = math.pi / dt
-    sos = butter(
-        PREFILTER_ORDER, [low / nyquist, min(high / nyquist, 0.95)], "bandpass", output="sos"
-    )
-    u = sosfiltfilt(sos, s["tow_point_heave"] - np.mean(s["tow_point_heave"]))
-    y = sosfiltfilt(sos, s["towfish_depth"] - np.mean(s["towfish_depth"]))
+    band_pass = wave_band_filter(dt, band)
+    u = band_pass(s["tow_point_heave"])
+    y = band_pass(s["towfish_depth"])
     half = u.size // 2
     fits, models = {}, {}
     for order in ORDERS:
@@ -274,8 +299,54 @@ def identified_transfer(
     return models[order], fits[order]
 
 
+def linear_prediction(
+    run: TowRun, linear: LinearModel, settle: float, band: tuple[float, float]
+) -> dict:
+    """The linear model's towfish depth from the run's logged motions against the run's.
+
+    The model (:func:`linearised_transfer`) starts at rest at the steady tow with the run
+    (whose ship starts at rest: the folded model's state is the Diagram's deviation when the
+    motion is zero) and is driven over the whole record (linear between samples) by (1) the
+    ship's logged
+    heave, roll and pitch (``ship_motion``) and (2) its heave column alone by the logged
+    tow-point heave (less its initial value). Each prediction and the run's towfish
+    depth pass :func:`wave_band_filter`; fits (%, :func:`fit_percent`) after ``settle``.
+    """
+    import control
+
+    time = run.logs["ship_motion"].sample_times()
+    motion = run.logs["ship_motion"].data()[:3]
+    depth = run.logs["towfish_state"].data()[2]
+    heave = run.logs["tow_point"].data()[2]
+    if not (depth.size == heave.size == time.size):
+        raise ValueError(
+            "the ship_motion, towfish_state and tow_point logs must share their sample "
+            f"times, got {time.size}, {depth.size} and {heave.size} samples"
+        )
+    keep = time >= settle
+    band_pass = wave_band_filter(float(np.mean(np.diff(time))), band)
+    names = [name for name, _ in SHIP_MOTION_INPUTS[:3]]
+    ship = control.forced_response(linear.select(inputs=names).to_control(), time, motion)
+    heave_only = control.forced_response(
+        linear.select(inputs=["ship_heave"]).to_control(), time, heave - heave[0]
+    )
+    run_depth = band_pass(depth[keep])
+    predicted = band_pass(np.ravel(ship.outputs)[keep])
+    predicted_heave_only = band_pass(np.ravel(heave_only.outputs)[keep])
+    return {
+        "prediction_time": time[keep],
+        "prediction_run": run_depth,
+        "prediction_linear": predicted,
+        "ship_motion_prediction_fit_percent": fit_percent(predicted, run_depth),
+        "heave_only_prediction_fit_percent": fit_percent(predicted_heave_only, run_depth),
+        "band_passed_depth_std_m": float(np.std(run_depth)),
+        "band_passed_prediction_std_m": float(np.std(predicted)),
+    }
+
+
 def transfer_comparison(run: TowRun, settle: float, segment: float) -> dict:
-    """Identified and linearised transfers over the heave's energetic band."""
+    """Identified and linearised transfers over the heave's energetic band, and the linear
+    prediction of the towfish depth from the run's motions (:func:`linear_prediction`)."""
     s = response_signals(run, settle)
     dt = float(np.mean(np.diff(s["time"])))
     heave = estimate_spectrum(s["tow_point_heave"], dt, segment_duration=segment)
@@ -284,9 +355,10 @@ def transfer_comparison(run: TowRun, settle: float, segment: float) -> dict:
     omega = np.linspace(band.min(), band.max(), 60)
     linear = linearised_transfer(run)
     linear_response = state_space_frequency_response(linear.A, linear.B, linear.C, linear.D, omega)[
-        :, 0, 0
+        :, 0, linear.input_index("ship_heave")
     ]
-    model, fit = identified_transfer(run, settle, (float(band.min()), float(band.max())))
+    band_edges = (float(band.min()), float(band.max()))
+    model, fit = identified_transfer(run, settle, band_edges)
     identified_response = model.frequency_response(omega)[:, 0, 0]
     ratio = identified_response / linear_response
     return {
@@ -299,7 +371,19 @@ def transfer_comparison(run: TowRun, settle: float, segment: float) -> dict:
         "max_magnitude_difference_db": float(np.max(np.abs(20 * np.log10(np.abs(ratio))))),
         "max_phase_difference_deg": float(np.max(np.abs(np.degrees(np.angle(ratio))))),
         "linear_gain_at_band_centre": float(np.abs(linear_response[omega.size // 2])),
+        **linear_prediction(run, linear, settle, band_edges),
     }
+
+
+TRANSFER_ARRAYS = (
+    "omega",
+    "linear",
+    "identified",
+    "prediction_time",
+    "prediction_run",
+    "prediction_linear",
+)
+"""The keys of a :func:`transfer_comparison` that are arrays (left out of the summary)."""
 
 
 def plot_spectra(runs: dict, sea_states: dict, settle: float, segment: float, path: Path):
@@ -343,23 +427,45 @@ def plot_spectra(runs: dict, sea_states: dict, settle: float, segment: float, pa
 
 
 def plot_transfer(transfers: dict, path: Path) -> None:
-    """|H| and phase of tow-point heave -> towfish depth: identified against linearised."""
-    fig, (ax_mag, ax_phase) = plt.subplots(2, 1, figsize=(9, 7), sharex=True)
+    """|H| and phase of tow-point heave -> towfish depth, identified against linearised;
+    below, each sea state's band-passed towfish depth against the linear prediction from the
+    ship's logged motion."""
+    fig = plt.figure(figsize=(10, 6.5 + 2.4 * len(transfers)))
+    grid = fig.add_gridspec(2 + len(transfers), 1)
+    ax_mag = fig.add_subplot(grid[0])
+    ax_phase = fig.add_subplot(grid[1], sharex=ax_mag)
     for index, (sea_name, tr) in enumerate(transfers.items()):
         color = f"C{index}"
         ax_mag.semilogy(tr["omega"], np.abs(tr["identified"]), "--", color=color)
         ax_phase.plot(tr["omega"], np.degrees(np.angle(tr["identified"])), "--", color=color)
         ax_mag.semilogy(tr["omega"], np.abs(tr["linear"]), "-", color=color, label=sea_name)
         ax_phase.plot(tr["omega"], np.degrees(np.angle(tr["linear"])), "-", color=color)
+        ax = fig.add_subplot(grid[2 + index])
+        fit = tr["ship_motion_prediction_fit_percent"]
+        ax.plot(tr["prediction_time"], tr["prediction_run"] * 1e3, color=color, lw=0.9, label="run")
+        ax.plot(
+            tr["prediction_time"],
+            tr["prediction_linear"] * 1e3,
+            "k--",
+            lw=0.8,
+            label=f"linear, from heave, roll and pitch (fit {fit:.0f} %)",
+        )
+        ax.set_title(f"{sea_name}: towfish depth, band-passed", fontsize=9)
+        ax.set_ylabel("(mm, down)")
+        ax.set_xlabel("time (s)")
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=7)
     ax_mag.set_ylabel("|towfish depth / tow-point heave| (m/m)")
     ax_mag.set_title(
-        "Tow-point heave -> towfish depth: linearised (solid), identified from the run (dashed)"
+        "Tow-point heave -> towfish depth: linearised (solid), identified from the run (dashed)",
+        fontsize=10,
     )
     ax_mag.legend(fontsize=8)
     ax_phase.set_ylabel("phase (deg)")
     ax_phase.set_xlabel("omega (rad/s)")
     for ax in (ax_mag, ax_phase):
         ax.grid(True, which="both", alpha=0.3)
+    fig.tight_layout()
     save_figure(fig, path, dpi=120)
 
 
@@ -478,6 +584,14 @@ def report(statistics: dict, comparisons: dict, transfers: dict, sea_states: dic
         ],
     )
     lines += ["", "## Tow-point heave -> towfish depth, identified (n4sid) against linearised", ""]
+    lines += [
+        "Linearised: the ship tow in still water, inputs heave, roll and pitch with their "
+        "rates folded in; its heave column is the tow-point heave transfer. Prediction fits: "
+        "the linear model driven by the run's logged heave, roll and pitch, and by the "
+        "tow-point heave alone (heave column), against the run's towfish depth, all "
+        "band-passed as the identification.",
+        "",
+    ]
     lines += markdown_table(
         [
             "sea state",
@@ -487,6 +601,8 @@ def report(statistics: dict, comparisons: dict, transfers: dict, sea_states: dic
             "|H| linearised",
             "max |dB| difference",
             "max phase difference (deg)",
+            "prediction fit, heave-roll-pitch (%)",
+            "heave only (%)",
         ],
         [
             [
@@ -497,6 +613,8 @@ def report(statistics: dict, comparisons: dict, transfers: dict, sea_states: dic
                 f"{tr['linear_gain_at_band_centre']:.4f}",
                 f"{tr['max_magnitude_difference_db']:.2f}",
                 f"{tr['max_phase_difference_deg']:.1f}",
+                f"{tr['ship_motion_prediction_fit_percent']:.1f}",
+                f"{tr['heave_only_prediction_fit_percent']:.1f}",
             ]
             for sea_name, tr in transfers.items()
         ],
@@ -572,7 +690,7 @@ def main(argv: list[str] | None = None) -> dict:
         "runs": {f"{sea} / {run}": st for (sea, run), st in statistics.items()},
         "identified_against_true": {f"{sea} / {kind}": c for (sea, kind), c in comparisons.items()},
         "transfer": {
-            name: {k: v for k, v in tr.items() if k not in ("omega", "linear", "identified")}
+            name: {k: v for k, v in tr.items() if k not in TRANSFER_ARRAYS}
             for name, tr in transfers.items()
         },
         "num_elements": base.num_elements,

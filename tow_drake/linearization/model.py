@@ -4,9 +4,10 @@
 operating point, SI units per signal) with the names of its states, inputs and outputs,
 the operating point itself and, for a steady tow, the directions of its neutral modes.
 It converts to python-control (:meth:`LinearModel.to_control`) and to Drake
-(:meth:`LinearModel.to_drake`), selects sub-models by name (:meth:`LinearModel.select`)
-and removes the neutral modes by a change to relative coordinates
-(:meth:`LinearModel.without_neutral_modes`).
+(:meth:`LinearModel.to_drake`), selects sub-models by name (:meth:`LinearModel.select`),
+removes the neutral modes by a change to relative coordinates
+(:meth:`LinearModel.without_neutral_modes`) and folds a signal's value and rate inputs
+into one (:meth:`LinearModel.fold_rate_inputs`).
 """
 
 from __future__ import annotations
@@ -170,6 +171,78 @@ class LinearModel(StateSpaceMatrices):
             u0=self.u0[i],
             y0=self.y0[o],
             notes=list(self.notes),
+        )
+
+    def fold_rate_inputs(self, rates: dict[str, str]) -> LinearModel:
+        """One input for a signal entering as a value and, through its derivative, as a rate.
+
+        A signal u that drives one entry of a port and its rate u' another (a tow point's
+        heave and heave rate) appears in the model as two inputs, ``B_u u + B_r r``, which
+        are one only when ``r = u'``. With ``r = u'`` the model is
+        ``x' = A x + B_u u + B_r u'``, ``y = C x + D_u u + D_r u'``; for ``D_r = 0`` the
+        state ``xi = x - B_r u`` gives the proper realisation
+
+            xi' = A xi + (B_u + A B_r) u,   y = C xi + (D_u + C B_r) u,
+
+        whose transfer is ``H_u(s) + s H_r(s)`` exactly. ``xi`` equals ``x`` wherever
+        ``B_r`` has a zero row and whenever u = 0 (the operating point).
+
+        Parameters
+        ----------
+        rates : dict of str to str
+            Value input name -> its rate input name (both inputs of this model), e.g.
+            ``{"ship_heave": "ship_heave_rate"}``
+            (:data:`~tow_drake.linearization.tow.SHIP_MOTION_RATES`).
+
+        Returns
+        -------
+        LinearModel
+            The rate inputs removed, the value inputs kept in their places; states whose
+            row of ``B_r`` is nonzero are named ``"<state> (shifted)"`` and have no Diagram
+            index (-1).
+
+        Raises
+        ------
+        ValueError
+            A name that is no input (the inputs are listed), an input named twice, or a
+            rate input with feedthrough to an output (``D_r != 0``: the folded model would
+            need ``s D_r``, which is not proper; the outputs are named).
+        """
+        values = [self.input_index(name) for name in rates]
+        rate_columns = [self.input_index(name) for name in rates.values()]
+        if len(set(values + rate_columns)) != 2 * len(rates):
+            raise ValueError(f"fold_rate_inputs needs distinct inputs, got {rates}")
+        feedthrough = np.any(self.D[:, rate_columns] != 0.0, axis=1)
+        if np.any(feedthrough):
+            raise ValueError(
+                "fold_rate_inputs: the rate inputs feed the outputs "
+                f"{[self.output_names[i] for i in np.flatnonzero(feedthrough)]} directly "
+                "(D != 0), which a folded (proper) model cannot represent; choose outputs "
+                "without feedthrough from the rates (states such as a depth)"
+            )
+        b_rate = self.B[:, rate_columns]
+        b_matrix, d_matrix = self.B.copy(), self.D.copy()
+        b_matrix[:, values] += self.A @ b_rate
+        d_matrix[:, values] += self.C @ b_rate
+        keep = [j for j in range(self.num_inputs) if j not in rate_columns]
+        shifted = np.any(b_rate != 0.0, axis=1)
+        return dataclasses.replace(
+            self,
+            B=b_matrix[:, keep],
+            D=d_matrix[:, keep],
+            state_names=[
+                f"{name} (shifted)" if moved else name
+                for name, moved in zip(self.state_names, shifted, strict=True)
+            ],
+            input_names=[self.input_names[j] for j in keep],
+            input_units=[self.input_units[j] for j in keep],
+            u0=self.u0[keep],
+            diagram_state_indices=np.where(shifted, -1, self.diagram_state_indices),
+            notes=[
+                *self.notes,
+                f"rate inputs folded into their values ({rates}): states shifted by "
+                "xi = x - B_rate u",
+            ],
         )
 
     def without_neutral_modes(self, reference: list[str] | None = None) -> LinearModel:

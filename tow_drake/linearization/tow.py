@@ -37,6 +37,20 @@ TowSystem with a discrete cable, :func:`linearize_tow_system` builds its continu
 (the same scenario with ``cable_time_step=0.0`` and ``integrator="runge_kutta3"``),
 copies the state into it (the cable's q and v, every other leaf's state) and linearises
 that, saying so in ``LinearModel.notes``; ``continuous_twin=False`` refuses instead.
+
+The ship's motion as inputs
+---------------------------
+With a hull on a track (``towing_end: ship``, or the towing vehicle's identified
+stand-in) the :class:`~tow_drake.sea.ship_motion.ShipTowPoint` reads the hull's wave
+motion, [zeta_3, phi, theta, zeta_3', phi', theta'] (heave m +down, roll, pitch rad, their
+rates). Its six entries are six inputs (:data:`SHIP_MOTION_INPUTS`), added at the tow
+point's ``wave_motion`` input: the value enters the tow point's position, the rate its
+velocity (omega x R r on the lever arm). A motion u(t) moves both, so its model is the
+value input and the rate input driven together by u and u': ``H(s) = H_u(s) + s H_r(s)``,
+which :meth:`~tow_drake.linearization.model.LinearModel.fold_rate_inputs` with
+:data:`SHIP_MOTION_RATES` realises as one proper input each (the state shifted by
+``B_r u``). The motion is zero in still water (``sea`` None), the operating point to
+linearise about; in a sea the hull moves and there is no steady tow.
 """
 
 from __future__ import annotations
@@ -54,6 +68,8 @@ __all__ = [
     "BREAK_POINTS",
     "DEFAULT_INPUTS",
     "DEFAULT_OUTPUTS",
+    "SHIP_MOTION_INPUTS",
+    "SHIP_MOTION_RATES",
     "continuous_twin",
     "linearize_tow_system",
     "steady_tow_system",
@@ -70,6 +86,25 @@ DEFAULT_INPUTS = (
 
 DEFAULT_OUTPUTS = ("towfish_depth",)
 """The default output."""
+
+SHIP_MOTION_INPUTS = (
+    ("ship_heave", "m"),
+    ("ship_roll", "rad"),
+    ("ship_pitch", "rad"),
+    ("ship_heave_rate", "m/s"),
+    ("ship_roll_rate", "rad/s"),
+    ("ship_pitch_rate", "rad/s"),
+)
+"""(name, unit) of the hull's wave-motion inputs, in the ``wave_motion`` layout (module
+docstring): heave (+down), roll (+starboard down), pitch (+bow up), then their rates."""
+
+SHIP_MOTION_RATES = {
+    "ship_heave": "ship_heave_rate",
+    "ship_roll": "ship_roll_rate",
+    "ship_pitch": "ship_pitch_rate",
+}
+"""Value input -> its rate input, for
+:meth:`~tow_drake.linearization.model.LinearModel.fold_rate_inputs`."""
 
 BREAK_POINTS = {
     "towfish_elevator": ("towfish", "towfish_controller", "elevator"),
@@ -193,7 +228,12 @@ def tow_signals(system, context) -> tuple[dict[str, Signal], dict[str, Signal]]:
     - ``current_north``, ``current_east``, ``current_down`` (m/s): a uniform current,
       at the ``current`` inputs of the cable and both vehicles together;
     - ``towing_tow_force_{north,east,down}``, ``towfish_tow_force_{north,east,down}``
-      (N, world): a force at the vehicle's tow point, added to the cable's.
+      (N, world): a force at the vehicle's tow point, added to the cable's;
+    - with a hull on a track (a ship): ``ship_heave`` (m, +down), ``ship_roll``,
+      ``ship_pitch`` (rad) and their rates ``ship_heave_rate`` (m/s), ``ship_roll_rate``,
+      ``ship_pitch_rate`` (rad/s) (:data:`SHIP_MOTION_INPUTS`), at the tow point's
+      ``wave_motion`` input: separate value and rate inputs, to be driven consistently
+      (module docstring, :data:`SHIP_MOTION_RATES`).
 
     Outputs:
 
@@ -231,6 +271,11 @@ def tow_signals(system, context) -> tuple[dict[str, Signal], dict[str, Signal]]:
         inputs["towfish_depth_command"] = Signal(
             "towfish_depth_command", (PortEntry(source, name, 0, "output"),), "m"
         )
+    tow_point = getattr(system, "ship_tow_point", None)
+    if tow_point is not None:
+        for index, (signal, unit) in enumerate(SHIP_MOTION_INPUTS):
+            entry = PortEntry(tow_point, "wave_motion", index, "input")
+            inputs[signal] = Signal(signal, (entry,), unit)
     vehicles = [
         (role, vehicle)
         for role, vehicle in (("towing", system.towing_vehicle), ("towfish", system.towfish))
