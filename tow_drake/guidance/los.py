@@ -56,13 +56,16 @@ from pydrake.systems.scalar_conversion import TemplateSystem
 
 from tow_drake._validation import Validated, non_negative, positive, require_instance
 from tow_drake.ports import declare_state_and_reference_inputs
-from tow_drake.signals import AutopilotReference, VehicleState
+from tow_drake.signals import VehicleState
 
 __all__ = ["SWITCHING_MODES", "LosGuidance", "LosGuidance_", "LosParams"]
 
 SWITCHING_MODES = ("circle", "along_track")
 
 _MIN_SEGMENT_LENGTH = 1e-6  # m: closer consecutive waypoints count as repeated
+
+# the entries of vehicle_state the law reads (VehicleState layout)
+_NORTH, _EAST, _HEADING = (VehicleState.get_fields().index(name) for name in ("x", "y", "psi"))
 
 
 @dataclass
@@ -143,6 +146,9 @@ def _wrap(angle):
 def LosGuidance_(T):
     """Scalar-type template of :class:`LosGuidance`."""
 
+    # float: the math module on Python floats; AutoDiffXd: Drake's overloads
+    arctan = math.atan if T is float else atan
+
     class Impl(LeafSystem_[T]):
         """LOS path following over waypoints; see the module docstring.
 
@@ -199,10 +205,16 @@ def LosGuidance_(T):
             self.fixed_segment = None if fixed_segment is None else int(fixed_segment)
             points = np.asarray(self.params.waypoints, dtype=float)
             delta = np.diff(points, axis=0)
-            self._starts = points[:-1]
             self._ends = points[1:]
             self._lengths = np.linalg.norm(delta, axis=1)
-            self._angles = np.arctan2(delta[:, 1], delta[:, 0])
+            angles = np.arctan2(delta[:, 1], delta[:, 0]).tolist()
+            # per segment, as Python floats: (x_k, y_k, pi_p, cos pi_p, sin pi_p)
+            self._segment_frames = [
+                (start_north, start_east, angle, math.cos(angle), math.sin(angle))
+                for (start_north, start_east), angle in zip(
+                    points[:-1].tolist(), angles, strict=True
+                )
+            ]
             self.has_integral = self.params.integral_gain > 0.0
 
             self._state_input, self._reference_input = declare_state_and_reference_inputs(self)
@@ -223,9 +235,8 @@ def LosGuidance_(T):
             """The active segment k in ``context``."""
             if self.fixed_segment is not None:
                 return self.fixed_segment
-            value = context.get_discrete_state(self._segment_index).get_value()[0]
-            value = value if isinstance(value, float) else value.value()
-            return round(value)
+            value = context.get_discrete_state(self._segment_index).GetAtIndex(0)
+            return round(value if T is float else value.value())
 
         def set_segment(self, context, k: int) -> None:
             """Make segment ``k`` active (and reset e_i) in ``context``."""
@@ -237,12 +248,11 @@ def LosGuidance_(T):
             if self.has_integral:
                 context.SetContinuousState([0.0])
 
-        def _track(self, k, x):
-            """(along-track s, cross-track e) of the position in x on segment k (m)."""
-            angle = self._angles[k]
-            dx = x.x - self._starts[k, 0]
-            dy = x.y - self._starts[k, 1]
-            c, s = math.cos(angle), math.sin(angle)
+        def _track(self, k: int, north, east):
+            """(along-track s, cross-track e) of the position (north, east) on segment k (m)."""
+            start_north, start_east, _, c, s = self._segment_frames[k]
+            dx = north - start_north
+            dy = east - start_east
             return c * dx + s * dy, -s * dx + c * dy
 
         def _integral(self, context):
@@ -250,21 +260,26 @@ def LosGuidance_(T):
                 return 0.0
             return context.get_continuous_state_vector().GetAtIndex(0)
 
-        def _switch_now(self, k, x) -> bool:
+        def _position_and_heading(self, context) -> tuple:
+            """(north (m), east (m), psi (rad)) of ``vehicle_state``, scalars of T."""
+            state = self._state_input.Eval(context).tolist()
+            return state[_NORTH], state[_EAST], state[_HEADING]
+
+        def _switch_now(self, k: int, north, east) -> bool:
             if k >= self.params.num_segments - 1:
                 return False
             radius = self.params.acceptance_radius
             if self.params.switching == "circle":
-                north, east = self._ends[k]
-                distance_sq = (x.x - north) ** 2 + (x.y - east) ** 2
+                end_north, end_east = self._ends[k]
+                distance_sq = (north - end_north) ** 2 + (east - end_east) ** 2
                 return distance_sq <= radius**2
-            along, _ = self._track(k, x)
+            along, _ = self._track(k, north, east)
             return along >= self._lengths[k] - radius
 
         def _switch(self, context, state):
-            x = VehicleState(self._state_input.Eval(context))
+            north, east, _ = self._position_and_heading(context)
             k = start = self.segment(context)
-            while self._switch_now(k, x):
+            while self._switch_now(k, north, east):
                 k += 1
             if k != start:
                 state.get_mutable_discrete_state(self._segment_index).SetFromVector([float(k)])
@@ -273,23 +288,23 @@ def LosGuidance_(T):
             return EventStatus.Succeeded()
 
         def _los(self, context):
-            """(x, psi_d wrapped to the vehicle's heading, e, e + kappa e_i)."""
-            x = VehicleState(self._state_input.Eval(context))
+            """(psi_d wrapped to the vehicle's heading, e, e + kappa e_i)."""
+            north, east, psi = self._position_and_heading(context)
             k = self.segment(context)
-            _, error = self._track(k, x)
+            _, error = self._track(k, north, east)
             lookahead = self.params.lookahead
             shifted = error + self.params.integral_gain * self._integral(context)
-            heading = self._angles[k] - atan(shifted / lookahead)
-            return x, x.psi + _wrap(heading - x.psi), error, shifted
+            heading = self._segment_frames[k][2] - arctan(shifted / lookahead)
+            return psi + _wrap(heading - psi), error, shifted
 
         # ---- Drake callbacks ------------------------------------------------------
         def _calc_reference(self, context, output: BasicVector_[T]):
-            reference = AutopilotReference(self._reference_input.Eval(context))
-            _, heading, _, _ = self._los(context)
-            output.SetFromVector([reference.depth, heading, reference.speed])
+            depth, _, speed = self._reference_input.Eval(context).tolist()
+            heading, _, _ = self._los(context)
+            output.SetFromVector([depth, heading, speed])
 
         def _calc_cross_track(self, context, output: BasicVector_[T]):
-            output.SetFromVector([self._los(context)[2]])
+            output.SetFromVector([self._los(context)[1]])
 
         def _calc_segment(self, context, output: BasicVector_[T]):
             output.SetFromVector([float(self.segment(context))])
@@ -297,7 +312,7 @@ def LosGuidance_(T):
         def DoCalcTimeDerivatives(self, context, derivatives):
             if not self.has_integral:
                 return
-            _, _, error, shifted = self._los(context)
+            _, error, shifted = self._los(context)
             lookahead = self.params.lookahead
             rate = lookahead * error / (lookahead**2 + shifted**2)
             derivatives.get_mutable_vector().SetFromVector([rate])

@@ -48,12 +48,14 @@ p_T, v_T         tow point position and velocity, world NED          m, m/s
 import dataclasses
 import math
 
+import numba
 import numpy as np
 from pydrake.systems.framework import BasicVector_, LeafSystem_
 from pydrake.systems.primitives import LinearSystem
 from pydrake.systems.scalar_conversion import TemplateSystem
 
 from tow_drake import sysid
+from tow_drake._compiled import FASTMATH, generic_twins
 from tow_drake._validation import require_finite, require_positive, require_vector
 from tow_drake.params import WaterParams
 from tow_drake.sea.ship_in_waves import (
@@ -64,7 +66,7 @@ from tow_drake.sea.ship_in_waves import (
 from tow_drake.sea.ship_roll import ShipParams, ship_and_water
 from tow_drake.sea.waves import IrregularSeaParams, WaveField
 from tow_drake.signals import NUM_RIGID_STATES, VehicleState
-from tow_drake.vehicles.kinematics import cross, rotation_matrix
+from tow_drake.vehicles.kinematics import rotation_into
 
 __all__ = [
     "IDENTIFICATION_DIRECTION",
@@ -96,6 +98,63 @@ def center_of_gravity_depth(ship: ShipParams | None = None) -> float:
     """
     ship, _ = ship_and_water(ship, None)
     return ship.draft - ship.vertical_center_of_gravity
+
+
+# entries of the ship_state (VehicleState) that the tow point reads
+_NORTH, _EAST, _DEPTH, _HEADING, _SURGE, _SWAY, _HEAVE_VELOCITY, _TURN_RATE = (
+    VehicleState.get_fields().index(name) for name in ("x", "y", "z", "psi", "u", "v", "w", "r")
+)
+
+
+@numba.njit(cache=True, fastmath=FASTMATH)
+def tow_point_kinematics_into(
+    ship_state, wave_motion, lever_arm, rotation, out
+) -> None:  # pragma: no cover - compiled
+    """``out`` (6) = [p_T (m), v_T (m/s)], world NED, by the module docstring's formulas.
+
+    ``ship_state`` (12, :data:`~tow_drake.signals.VehicleState` of the level reference),
+    ``wave_motion`` (6: heave m, roll rad, pitch rad, then their rates), ``lever_arm`` r
+    (3, m, body axes); ``rotation`` (3, 3) is scratch, left holding R(phi, theta, psi).
+    Compiled for float; :data:`_GENERIC` runs the same code on object arrays.
+    """
+    heave, roll, pitch = wave_motion[0], wave_motion[1], wave_motion[2]
+    heave_rate, roll_rate, pitch_rate = wave_motion[3], wave_motion[4], wave_motion[5]
+    psi = ship_state[_HEADING]
+    rotation_into(roll, pitch, psi, rotation)
+    # R r, the lever arm in world axes
+    arm_x = (
+        rotation[0, 0] * lever_arm[0]
+        + rotation[0, 1] * lever_arm[1]
+        + rotation[0, 2] * lever_arm[2]
+    )
+    arm_y = (
+        rotation[1, 0] * lever_arm[0]
+        + rotation[1, 1] * lever_arm[1]
+        + rotation[1, 2] * lever_arm[2]
+    )
+    arm_z = (
+        rotation[2, 0] * lever_arm[0]
+        + rotation[2, 1] * lever_arm[1]
+        + rotation[2, 2] * lever_arm[2]
+    )
+    cos_psi, sin_psi = np.cos(psi), np.sin(psi)
+    cos_theta, sin_theta = np.cos(pitch), np.sin(pitch)
+    # omega = psi' e_z + theta' R_z(psi) e_y + phi' R_z(psi) R_y(theta) e_x, world axes
+    omega_x = -sin_psi * pitch_rate + cos_psi * cos_theta * roll_rate
+    omega_y = cos_psi * pitch_rate + sin_psi * cos_theta * roll_rate
+    omega_z = ship_state[_TURN_RATE] - sin_theta * roll_rate
+    surge, sway = ship_state[_SURGE], ship_state[_SWAY]
+    out[0] = ship_state[_NORTH] + arm_x
+    out[1] = ship_state[_EAST] + arm_y
+    out[2] = ship_state[_DEPTH] + heave + arm_z
+    # v_O = R_z(psi) [u, v, w], plus the heave rate, plus omega x (R r)
+    out[3] = cos_psi * surge - sin_psi * sway + (omega_y * arm_z - omega_z * arm_y)
+    out[4] = sin_psi * surge + cos_psi * sway + (omega_z * arm_x - omega_x * arm_z)
+    out[5] = ship_state[_HEAVE_VELOCITY] + heave_rate + (omega_x * arm_y - omega_y * arm_x)
+
+
+_GENERIC = generic_twins((tow_point_kinematics_into, rotation_into))
+"""Pure-Python twins of the tow-point kernel (and the rotation it calls), for AutoDiffXd."""
 
 
 @TemplateSystem.define("ShipTowPoint_")
@@ -158,36 +217,28 @@ def ShipTowPoint_(T):
             return self._lever_arm.copy()
 
         def _calc_kinematics(self, context, output) -> None:
-            ship = VehicleState(self._ship_state_input.Eval(context))
+            ship_state = self._ship_state_input.Eval(context)
             motion = self._wave_motion_input.Eval(context)
-            if T is float and not np.all(np.isfinite(motion)):
-                raise ValueError(
-                    "ShipTowPoint wave_motion must be finite [m, rad, rad, m/s, rad/s, rad/s], "
-                    f"got {motion!r} at t = {context.get_time()} s (a diverging wave-response "
-                    "model upstream?)"
+            if T is float:
+                if not np.isfinite(motion.sum()):  # NaN or inf anywhere
+                    raise ValueError(
+                        "ShipTowPoint wave_motion must be finite [m, rad, rad, m/s, rad/s, "
+                        f"rad/s], got {motion!r} at t = {context.get_time()} s (a diverging "
+                        "wave-response model upstream?)"
+                    )
+                tow_point_kinematics_into(
+                    ship_state,
+                    motion,
+                    self._lever_arm,
+                    np.empty((3, 3)),
+                    output.get_mutable_value(),
                 )
-            heave, roll, pitch, heave_rate, roll_rate, pitch_rate = motion
-            psi = ship.psi
-            arm_world = rotation_matrix(roll, pitch, psi) @ self._lever_arm
-            cos_psi, sin_psi = np.cos(psi), np.sin(psi)
-            cos_theta, sin_theta = np.cos(pitch), np.sin(pitch)
-            angular_velocity = np.array(
-                [
-                    -sin_psi * pitch_rate + cos_psi * cos_theta * roll_rate,
-                    cos_psi * pitch_rate + sin_psi * cos_theta * roll_rate,
-                    ship.r - sin_theta * roll_rate,
-                ]
-            )
-            reference_velocity = rotation_matrix(0.0 * psi, 0.0 * psi, psi) @ np.array(
-                [ship.u, ship.v, ship.w]
-            )
-            position = np.array([ship.x, ship.y, ship.z + heave]) + arm_world
-            velocity = (
-                reference_velocity
-                + np.array([0.0 * heave_rate, 0.0 * heave_rate, heave_rate])
-                + cross(angular_velocity, arm_world)
-            )
-            output.SetFromVector(np.concatenate([position, velocity]))
+            else:
+                values = np.empty(6, dtype=object)
+                _GENERIC["tow_point_kinematics_into"](
+                    ship_state, motion, self._lever_arm, np.empty((3, 3), dtype=object), values
+                )
+                output.SetFromVector(values)
 
     return Impl
 

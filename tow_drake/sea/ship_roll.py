@@ -678,7 +678,8 @@ def ShipHeaveRollPitch_(T):
         Ports: ``wave_loads`` (3: heave force N (+down), roll moment N m, pitch moment
         N m (+bow up)); ``motion`` (3: z m (+down), phi rad, theta rad); ``velocity`` (3:
         w m/s, p rad/s, q rad/s); ``state`` (6: motion then velocity). No direct
-        feedthrough.
+        feedthrough. The derivative is x' = A x + B tau with the (A, B) of
+        :func:`heave_roll_pitch_state_space`.
         """
 
         def _construct(
@@ -690,6 +691,10 @@ def ShipHeaveRollPitch_(T):
             LeafSystem_[T].__init__(self, converter)
             self.params, self.water = ship_and_water(params, water)
             self.coefficients = heave_roll_pitch_coefficients(self.params, self.water)
+            c = self.coefficients
+            self._state_matrix, self._input_matrix, _, _ = _diagonal_second_order_state_space(
+                c.mass, c.damping, c.stiffness
+            )
             self._ports = _declare_second_order_ports(self, 3, "wave_loads", "motion", "velocity")
 
         def _construct_copy(self, other, converter=None) -> None:
@@ -697,11 +702,10 @@ def ShipHeaveRollPitch_(T):
 
         def DoCalcTimeDerivatives(self, context, derivatives) -> None:
             state = context.get_continuous_state_vector().CopyToVector()
-            position, velocity = state[:3], state[3:]
             loads = self._ports.load.Eval(context)
-            c = self.coefficients
-            acceleration = (loads - c.damping * velocity - c.stiffness * position) / c.mass
-            derivatives.get_mutable_vector().SetFromVector(np.concatenate([velocity, acceleration]))
+            derivatives.get_mutable_vector().SetFromVector(
+                self._state_matrix @ state + self._input_matrix @ loads
+            )
 
     return Impl
 

@@ -74,7 +74,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import ArrayLike
-from pydrake.systems.framework import BasicVector, LeafSystem
+from pydrake.common.value import AbstractValue
+from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
 
 from tow_drake._validation import (
     require_finite,
@@ -515,6 +516,9 @@ class WaveLoads:
         of component amplitude.
     """
 
+    NUM_VALUES = 4
+    """Length of :meth:`loads_and_elevation`: the three loads, then the elevation."""
+
     def __init__(
         self,
         wave_field: WaveField,
@@ -562,6 +566,10 @@ class WaveLoads:
         )
         self._cos_weights = self.cos_coefficients * wave_field.amplitudes
         self._sin_weights = self.sin_coefficients * wave_field.amplitudes
+        # (n, 4) tables of loads_and_elevation: the loads' weights, then the elevation's
+        # a_i (on cos psi_i alone)
+        self._cos_table = np.column_stack([self._cos_weights.T, wave_field.amplitudes])
+        self._sin_table = np.column_stack([self._sin_weights.T, np.zeros(n)])
 
     def _phase(self, time: ArrayLike) -> np.ndarray:
         """psi_i = omega_i t + eps_i (rad), shape ``np.shape(time) + (n,)``."""
@@ -581,6 +589,25 @@ class WaveLoads:
         """
         argument = self._phase(time)
         return np.cos(argument) @ self._cos_weights.T + np.sin(argument) @ self._sin_weights.T
+
+    def loads_and_elevation(self, time: float) -> np.ndarray:
+        """The three loads of :meth:`loads` and the elevation at the centre, at one time.
+
+        One evaluation of the components' cos psi_i and sin psi_i serves all four.
+
+        Parameters
+        ----------
+        time : float
+            t (s).
+
+        Returns
+        -------
+        ndarray, shape (4,)
+            [heave force (N, +down), roll moment (N m), pitch moment (N m, +bow up),
+            elevation (m, positive up)].
+        """
+        phase = self.wave_field.frequencies * time + self.wave_field.phases
+        return np.cos(phase) @ self._cos_table + np.sin(phase) @ self._sin_table
 
     def load(self, time: ArrayLike, index: int) -> np.ndarray:
         """One load (row ``index`` of :meth:`loads`: 0 heave, 1 roll, 2 pitch), shape of ``time``.
@@ -652,6 +679,10 @@ class WaveLoadSource(LeafSystem):
     ``wave_loads`` (3: the three loads in that order, for
     :class:`~tow_drake.sea.ship_roll.ShipHeaveRollPitch`).
 
+    The components' cos and sin are evaluated once per time: the four values
+    (:meth:`WaveLoads.loads_and_elevation`) are a cache entry of the context, depending on
+    its time alone, that every output port reads.
+
     Parameters
     ----------
     wave_field : WaveField
@@ -667,31 +698,41 @@ class WaveLoadSource(LeafSystem):
     ) -> None:
         super().__init__()
         self.wave_loads = WaveLoads(wave_field, ship, water)
-        time_only = {self.time_ticket()}
+        self._values_cache = self.DeclareCacheEntry(
+            "wave loads and elevation at the context's time",
+            ValueProducer(
+                allocate=AbstractValue.Make(np.zeros(WaveLoads.NUM_VALUES)).Clone,
+                calc=self._calc_values,
+            ),
+            prerequisites_of_calc={self.time_ticket()},
+        )
+        values_only = {self._values_cache.ticket()}
         self._elevation_output = self.DeclareVectorOutputPort(
-            "elevation", 1, self._calc_elevation, prerequisites_of_calc=time_only
+            "elevation", 1, self._make_single_value(3), prerequisites_of_calc=values_only
         )
         self._heave_force_output = self.DeclareVectorOutputPort(
-            "heave_force", 1, self._make_single_load(0), prerequisites_of_calc=time_only
+            "heave_force", 1, self._make_single_value(0), prerequisites_of_calc=values_only
         )
         self._roll_moment_output = self.DeclareVectorOutputPort(
-            "roll_moment", 1, self._make_single_load(1), prerequisites_of_calc=time_only
+            "roll_moment", 1, self._make_single_value(1), prerequisites_of_calc=values_only
         )
         self._pitch_moment_output = self.DeclareVectorOutputPort(
-            "pitch_moment", 1, self._make_single_load(2), prerequisites_of_calc=time_only
+            "pitch_moment", 1, self._make_single_value(2), prerequisites_of_calc=values_only
         )
         self._wave_loads_output = self.DeclareVectorOutputPort(
-            "wave_loads", 3, self._calc_wave_loads, prerequisites_of_calc=time_only
+            "wave_loads", 3, self._calc_wave_loads, prerequisites_of_calc=values_only
         )
 
-    def _calc_elevation(self, context, output: BasicVector) -> None:
-        output.SetAtIndex(0, float(self.wave_loads.elevation(context.get_time())))
+    def _calc_values(self, context, value: AbstractValue) -> None:
+        value.set_value(self.wave_loads.loads_and_elevation(context.get_time()))
 
-    def _make_single_load(self, index: int):
+    def _make_single_value(self, index: int):
+        """The calc of a one-value port: entry ``index`` of the cached values."""
+
         def calc(context, output: BasicVector) -> None:
-            output.SetAtIndex(0, float(self.wave_loads.load(context.get_time(), index)))
+            output.SetAtIndex(0, self._values_cache.Eval(context)[index])
 
         return calc
 
     def _calc_wave_loads(self, context, output: BasicVector) -> None:
-        output.SetFromVector(self.wave_loads.loads(context.get_time()))
+        output.SetFromVector(self._values_cache.Eval(context)[:3])

@@ -23,6 +23,7 @@ own derivative.
 
 # Drake's yaml loader resolves dataclass field types at run time: no
 # `from __future__ import annotations` in this module.
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -31,7 +32,7 @@ from pydrake.systems.framework import BasicVector_, LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
 from tow_drake._validation import positive, validate_fields
-from tow_drake.signals import NUM_RIGID_STATES, AutopilotReference, VehicleState
+from tow_drake.signals import NUM_RIGID_STATES, VehicleState
 
 
 @dataclass
@@ -53,9 +54,29 @@ class TrackParams:
         validate_fields(self)
 
 
+# where the outputs' entries go in the VehicleState layout (lists filled by index: cheaper
+# than a namedview per call)
+_NORTH, _EAST, _DEPTH, _HEADING, _SURGE, _TURN_RATE = (
+    VehicleState.get_fields().index(name) for name in ("x", "y", "z", "psi", "u", "r")
+)
+
+
 @TemplateSystem.define("PrescribedTrack_", T_list=[float, AutoDiffXd])
 def PrescribedTrack_(T):
     """Scalar-type template of :class:`PrescribedTrack`."""
+
+    # float: the math module on Python floats; AutoDiffXd: numpy's dispatch to its methods
+    if T is float:
+        cos, sin = math.cos, math.sin
+
+        def saturate(value, limit):
+            return min(max(value, -limit), limit)
+
+    else:
+        cos, sin = np.cos, np.sin
+
+        def saturate(value, limit):
+            return np.minimum(np.maximum(value, -limit), limit)
 
     class Impl(LeafSystem_[T]):
         """A tow point on a prescribed track; see the module docstring.
@@ -117,43 +138,46 @@ def PrescribedTrack_(T):
             """Place the track at (north, east) (m) heading ``heading`` (rad)."""
             context.SetContinuousState([north, east, heading])
 
-        def _turn_rate(self, psi, reference):
+        def _pose(self, context) -> list:
+            """[north (m), east (m), psi (rad)], the continuous state, as scalars of T."""
+            return context.get_continuous_state_vector().CopyToVector().tolist()
+
+        def _reference(self, context) -> list:
+            """[depth z_d (m), heading psi_d (rad), speed u_d (m/s)] from ``reference``."""
+            return self._reference_input.Eval(context).tolist()
+
+        def _turn_rate(self, psi, heading_command):
             """psi' = sat((psi_d - psi) / T_psi, r_max) (rad/s)."""
-            rate_limit = self.params.max_turn_rate
-            rate = (reference.heading - psi) / self.params.heading_time_constant
-            return np.minimum(np.maximum(rate, -rate_limit), rate_limit)
+            rate = (heading_command - psi) / self.params.heading_time_constant
+            return saturate(rate, self.params.max_turn_rate)
 
         def DoCalcTimeDerivatives(self, context, derivatives):
-            _, _, psi = context.get_continuous_state_vector().CopyToVector()
-            reference = AutopilotReference(self._reference_input.Eval(context))
-            rate = self._turn_rate(psi, reference)
-            speed = reference.speed
+            _, _, psi = self._pose(context)
+            _, heading_command, speed = self._reference(context)
             derivatives.get_mutable_vector().SetFromVector(
-                [speed * np.cos(psi), speed * np.sin(psi), rate]
+                [speed * cos(psi), speed * sin(psi), self._turn_rate(psi, heading_command)]
             )
 
         def _calc_kinematics(self, context, output: BasicVector_[T]):
-            north, east, psi = context.get_continuous_state_vector().CopyToVector()
-            reference = AutopilotReference(self._reference_input.Eval(context))
-            speed = reference.speed
+            north, east, psi = self._pose(context)
+            depth, _, speed = self._reference(context)
             output.SetFromVector(
-                [north, east, reference.depth, speed * np.cos(psi), speed * np.sin(psi), 0.0 * psi]
+                [north, east, depth, speed * cos(psi), speed * sin(psi), 0.0 * psi]
             )
 
         def _calc_vehicle_state(self, context, output: BasicVector_[T]):
-            north, east, psi = context.get_continuous_state_vector().CopyToVector()
-            reference = AutopilotReference(self._reference_input.Eval(context))
-            values = np.full(NUM_RIGID_STATES, 0.0 * psi)
-            state = VehicleState(values)
-            state.x, state.y, state.z, state.psi = north, east, reference.depth, psi
-            state.u, state.r = reference.speed, self._turn_rate(psi, reference)
+            north, east, psi = self._pose(context)
+            depth, heading_command, speed = self._reference(context)
+            values = [0.0 * psi] * NUM_RIGID_STATES
+            values[_NORTH], values[_EAST], values[_HEADING] = north, east, psi
+            values[_DEPTH], values[_SURGE] = depth, speed
+            values[_TURN_RATE] = self._turn_rate(psi, heading_command)
             output.SetFromVector(values)
 
         def _calc_pose_state(self, context, output: BasicVector_[T]):
-            north, east, psi = context.get_continuous_state_vector().CopyToVector()
-            values = np.full(NUM_RIGID_STATES, 0.0 * psi)
-            state = VehicleState(values)
-            state.x, state.y, state.psi = north, east, psi
+            north, east, psi = self._pose(context)
+            values = [0.0 * psi] * NUM_RIGID_STATES
+            values[_NORTH], values[_EAST], values[_HEADING] = north, east, psi
             output.SetFromVector(values)
 
     return Impl
