@@ -57,7 +57,9 @@ Usage::
 import dataclasses
 import math
 import sys
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
+from typing import Any
 
 import _single_thread  # noqa: F401  (first: one thread per numerical library)
 import matplotlib
@@ -507,6 +509,41 @@ def plot_identified(runs: dict, pairs: list[tuple], settle: float, path: Path) -
     save_figure(fig, path, dpi=110)
 
 
+def record_table(
+    key_titles: Sequence[str],
+    columns: Sequence[tuple[str, str, str | Callable[[Any], str]]],
+    records: Mapping[Any, Mapping[str, Any]],
+) -> list[str]:
+    """A Markdown table with one row per record: the parts of its key, then its fields.
+
+    Parameters
+    ----------
+    key_titles : sequence of str
+        The titles of the key's columns: one for a key that is a name, one per part for a
+        key that is a tuple (such as (sea state, run)).
+    columns : sequence of (title, field, format)
+        One column per field of the records: its title, the field's name, and either a
+        format specification (``format(value, spec)``, as in an f-string) or a function
+        from the value to its cell.
+    records : mapping
+        Key -> record (field name -> value), in the rows' order.
+
+    Returns
+    -------
+    list of str
+        The lines of :func:`~tow_drake.io.markdown.markdown_table`.
+    """
+    header = [*key_titles, *(title for title, _, _ in columns)]
+    rows = []
+    for key, record in records.items():
+        cells = list(key) if isinstance(key, tuple) else [key]
+        for _, field, style in columns:
+            value = record[field]
+            cells.append(style(value) if callable(style) else format(value, style))
+        rows.append(cells)
+    return markdown_table(header, rows)
+
+
 def report(statistics: dict, comparisons: dict, transfers: dict, sea_states: dict) -> str:
     """The Markdown tables of ``seaway.md``."""
     lines = ["# Towing in a seaway", "", "## Sea states", ""]
@@ -571,17 +608,13 @@ def report(statistics: dict, comparisons: dict, transfers: dict, sea_states: dic
         rows,
     )
     lines += ["", "## Identified against true wave response", ""]
-    lines += markdown_table(
-        ["sea state", "towing end", "tow-point heave fit (%)", "towfish depth fit (%)"],
+    lines += record_table(
+        ["sea state", "towing end"],
         [
-            [
-                sea_name,
-                kind,
-                f"{c['tow_point_heave_fit_percent']:.1f}",
-                f"{c['towfish_depth_fit_percent']:.1f}",
-            ]
-            for (sea_name, kind), c in comparisons.items()
+            ("tow-point heave fit (%)", "tow_point_heave_fit_percent", ".1f"),
+            ("towfish depth fit (%)", "towfish_depth_fit_percent", ".1f"),
         ],
+        comparisons,
     )
     lines += ["", "## Tow-point heave -> towfish depth, identified (n4sid) against linearised", ""]
     lines += [
@@ -592,40 +625,23 @@ def report(statistics: dict, comparisons: dict, transfers: dict, sea_states: dic
         "band-passed as the identification.",
         "",
     ]
-    lines += markdown_table(
+    lines += record_table(
+        ["sea state"],
         [
-            "sea state",
-            "band (rad/s)",
-            "order",
-            "validation fit (%)",
-            "|H| linearised",
-            "max |dB| difference",
-            "max phase difference (deg)",
-            "prediction fit, heave-roll-pitch (%)",
-            "heave only (%)",
+            ("band (rad/s)", "band_rad_s", lambda band: f"{band[0]:.2f}-{band[1]:.2f}"),
+            ("order", "identified_order", ""),
+            ("validation fit (%)", "identified_validation_fit_percent", ".1f"),
+            ("gain, linearised (m/m)", "linear_gain_at_band_centre", ".4f"),
+            ("largest magnitude difference (dB)", "max_magnitude_difference_db", ".2f"),
+            ("max phase difference (deg)", "max_phase_difference_deg", ".1f"),
+            ("prediction fit, heave-roll-pitch (%)", "ship_motion_prediction_fit_percent", ".1f"),
+            ("heave only (%)", "heave_only_prediction_fit_percent", ".1f"),
         ],
-        [
-            [
-                sea_name,
-                f"{tr['band_rad_s'][0]:.2f}-{tr['band_rad_s'][1]:.2f}",
-                f"{tr['identified_order']}",
-                f"{tr['identified_validation_fit_percent']:.1f}",
-                f"{tr['linear_gain_at_band_centre']:.4f}",
-                f"{tr['max_magnitude_difference_db']:.2f}",
-                f"{tr['max_phase_difference_deg']:.1f}",
-                f"{tr['ship_motion_prediction_fit_percent']:.1f}",
-                f"{tr['heave_only_prediction_fit_percent']:.1f}",
-            ]
-            for sea_name, tr in transfers.items()
-        ],
+        transfers,
     )
     lines += ["", "## Real-time factors", ""]
-    lines += markdown_table(
-        ["sea state", "run", "real-time factor"],
-        [
-            [sea_name, run_name, f"{st['real_time_factor']:.1f}"]
-            for (sea_name, run_name), st in statistics.items()
-        ],
+    lines += record_table(
+        ["sea state", "run"], [("real-time factor", "real_time_factor", ".1f")], statistics
     )
     return "\n".join(lines) + "\n"
 

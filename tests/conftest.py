@@ -11,6 +11,7 @@ import pytest
 matplotlib.use("Agg")
 
 from tow_drake import CableParams, VehicleParams, WaterParams
+from tow_drake.scenarios import Scenario, Schedule
 
 
 @pytest.fixture
@@ -35,6 +36,16 @@ def towing_vehicle_params() -> VehicleParams:
 def towfish_params() -> VehicleParams:
     """The thesis towfish (Table 1)."""
     return VehicleParams.towfish()
+
+
+def straight_tow_scenario(**fields) -> Scenario:
+    """A Scenario of a straight, level tow: heading 0 (north) held, no towfish depth change.
+
+    In place of the default scenario's 90 degree turn and 10 m depth step; ``fields`` set
+    any field of :class:`~tow_drake.scenarios.Scenario`, these two included.
+    """
+    straight = {"heading": Schedule.constant(0.0), "towfish_depth_change": Schedule.constant(0.0)}
+    return Scenario(**{**straight, **fields})
 
 
 _REPO = Path(__file__).resolve().parents[1]

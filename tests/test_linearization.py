@@ -13,6 +13,7 @@ import dataclasses
 import control
 import numpy as np
 import pytest
+from conftest import straight_tow_scenario
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder, OutputPortIndex
 from pydrake.systems.primitives import (
@@ -38,12 +39,7 @@ from tow_drake.linearization import (
     modal_analysis,
     steady_tow_system,
 )
-from tow_drake.scenarios import (
-    Scenario,
-    Schedule,
-    configure_integrator,
-    solve_statics,
-)
+from tow_drake.scenarios import Schedule, configure_integrator, solve_statics
 
 FD_RTOL = 1e-5  # the bar: assembled model against central differences
 STEP_TOL = 0.05  # the bar: linear against nonlinear step response, 60 s
@@ -51,9 +47,7 @@ NEUTRAL_TOL = 1e-7  # (1/s) |lambda| of the neutral modes (measured below 1e-13)
 
 
 def _steady(num_elements: int, **changes):
-    scenario = Scenario(
-        heading=Schedule.constant(0.0),
-        towfish_depth_change=Schedule.constant(0.0),
+    scenario = straight_tow_scenario(
         cable_time_step=0.0,
         integrator="runge_kutta3",
         num_elements=num_elements,

@@ -13,21 +13,14 @@ import dataclasses
 
 import numpy as np
 import pytest
-from conftest import assert_result_folder
+from conftest import assert_result_folder, straight_tow_scenario
 from pydrake.common.yaml import yaml_dump_typed
 from scipy.integrate import cumulative_trapezoid
 from test_uturn import FIGURES, METRIC_KEYS
 
 from tow_drake.control import LqrDesign, quadratic_cost
-from tow_drake.linearization import linearize_tow_system
-from tow_drake.scenarios import (
-    Scenario,
-    Schedule,
-    build_tow_system,
-    set_initial_state,
-    simulate,
-    solve_statics,
-)
+from tow_drake.linearization import linearize_tow_system, steady_tow_system
+from tow_drake.scenarios import Scenario, Schedule, simulate
 from tow_drake.scenarios.controllers import towfish_lqr_gains
 
 NUM_ELEMENTS = 10
@@ -42,13 +35,11 @@ EIGENVALUE_MATCH = 1e-8  # relative: the Diagram's linearisation against the des
 def _straight(**changes) -> Scenario:
     """A straight tow at 10 elements, the towing vehicle under PD, the towfish under LQR."""
     settings = {
-        "heading": Schedule.constant(0.0),
-        "towfish_depth_change": Schedule.constant(0.0),
         "num_elements": NUM_ELEMENTS,
         "towing_controller": "pd",
         "towfish_controller": "lqr",
     }
-    return Scenario(**{**settings, **changes})
+    return straight_tow_scenario(**{**settings, **changes})
 
 
 @pytest.fixture(scope="module")
@@ -104,11 +95,9 @@ def test_truncated_lqr_stabilises_the_coupled_model_and_is_what_runs(gains):
     assert np.max(eigenvalues.real) < -1e-3
     assert gains.state_gain.shape == (2, 10) and gains.integral_gain.shape == (2, 2)
     # the Diagram with the LqrController in its loop (continuous cable), linearised
-    scenario = _straight(cable_time_step=0.0, integrator="runge_kutta3")
-    statics = solve_statics(scenario)
-    system = build_tow_system(scenario, towfish_depth=statics.towed_depth)
-    context = system.diagram.CreateDefaultContext()
-    set_initial_state(system, context, statics)
+    _, system, context = steady_tow_system(
+        _straight(cable_time_step=0.0, integrator="runge_kutta3")
+    )
     closed = linearize_tow_system(system, context).without_neutral_modes().eigenvalues()
     assert closed.size == eigenvalues.size
     distance = np.abs(closed[:, None] - eigenvalues[None, :]).min(axis=1)

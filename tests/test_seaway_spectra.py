@@ -15,13 +15,13 @@ import math
 
 import numpy as np
 import pytest
+from conftest import straight_tow_scenario
 from pydrake.systems.analysis import ResetIntegratorFromFlags, Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput, MatrixGain
 from scipy.integrate import quad
 
 from tow_drake.linearization import linearize_tow_system, steady_tow_system
-from tow_drake.scenarios import Scenario, Schedule
 from tow_drake.sea import ShipHeaveRollPitch, ShipParams, TowPoint
 from tow_drake.sea.ship_roll import roll_coefficients
 from tow_drake.sea.spectra import (
@@ -107,13 +107,7 @@ def test_welch_estimate_of_a_jonswap_elevation_matches_the_spectrum():
 @pytest.fixture(scope="module")
 def chain():
     """WaveLoadSource -> ShipHeaveRollPitch -> stern heave -> linearised tow, simulated."""
-    scenario = Scenario(
-        towing_end="track",
-        num_elements=10,
-        heading=Schedule.constant(0.0),
-        towfish_depth_change=Schedule.constant(0.0),
-        cable_time_step=0.1,
-    )
+    scenario = straight_tow_scenario(towing_end="track", num_elements=10, cable_time_step=0.1)
     _, system, context = steady_tow_system(scenario)
     tow = linearize_tow_system(
         system, context, inputs=["towing_depth_command"], outputs=["towfish_depth"]

@@ -12,6 +12,7 @@ import dataclasses
 import control
 import numpy as np
 import pytest
+from conftest import straight_tow_scenario
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import BasicVector, LeafSystem
 
@@ -23,13 +24,7 @@ from tow_drake.linearization import (
     steady_tow_system,
     tow_signals,
 )
-from tow_drake.scenarios import (
-    Scenario,
-    Schedule,
-    build_tow_system,
-    configure_integrator,
-    set_initial_state,
-)
+from tow_drake.scenarios import build_tow_system, configure_integrator, set_initial_state
 from tow_drake.scenarios import tow_system as tow_system_module
 from tow_drake.sea.ship_motion import WAVE_MOTION_SIZE
 
@@ -45,15 +40,6 @@ AMPLITUDES = np.array([0.025, 0.003, 2e-4])  # heave (m), roll, pitch (rad)
 FREQUENCIES = np.array([0.6, 0.45, 0.5])  # (rad/s)
 PHASES = np.zeros(3)  # (rad)
 NONLINEAR_CABLE = {"tie": "explicit", "cable_time_step": 0.02}  # ends pinned, as linearised
-
-
-def _ship_scenario() -> Scenario:
-    return Scenario(
-        towing_end="ship",
-        heading=Schedule.constant(0.0),
-        towfish_depth_change=Schedule.constant(0.0),
-        num_elements=10,
-    )
 
 
 class SinusoidalShipMotion(LeafSystem):
@@ -137,7 +123,7 @@ def test_folding_refuses_a_rate_with_feedthrough_and_unknown_names():
 
 @pytest.fixture(scope="module")
 def ship_tow():
-    return steady_tow_system(_ship_scenario())
+    return steady_tow_system(straight_tow_scenario(towing_end="ship", num_elements=10))
 
 
 def test_the_ship_motion_inputs_exist_on_a_ship_tow_only(ship_tow):
@@ -147,13 +133,7 @@ def test_the_ship_motion_inputs_exist_on_a_ship_tow_only(ship_tow):
     assert set(names) <= set(inputs)
     assert set(SHIP_MOTION_RATES) | set(SHIP_MOTION_RATES.values()) == set(names)
     _, track, track_context = steady_tow_system(
-        Scenario(
-            towing_end="track",
-            towing_depth=3.0,
-            heading=Schedule.constant(0.0),
-            towfish_depth_change=Schedule.constant(0.0),
-            num_elements=4,
-        )
+        straight_tow_scenario(towing_end="track", towing_depth=3.0, num_elements=4)
     )
     assert not set(names) & set(tow_signals(track, track_context)[0])
 

@@ -17,7 +17,7 @@ import math
 
 import numpy as np
 import pytest
-from conftest import central_difference
+from conftest import central_difference, straight_tow_scenario
 from pydrake.autodiffutils import AutoDiffXd
 from pydrake.systems.primitives import LinearSystem
 
@@ -25,14 +25,8 @@ from tow_drake import sysid
 from tow_drake.cable import AncfCable
 from tow_drake.control import PdController
 from tow_drake.guidance import LosGuidance, LosParams
-from tow_drake.scenarios import (
-    Scenario,
-    Schedule,
-    build_tow_system,
-    set_initial_state,
-    simulate,
-    solve_statics,
-)
+from tow_drake.linearization import steady_tow_system
+from tow_drake.scenarios import Scenario, Schedule, build_tow_system, simulate
 from tow_drake.sea.ship_motion import (
     ShipTowPoint,
     ShipTowPoint_,
@@ -58,6 +52,15 @@ SEA = IrregularSeaParams(
     direction=3.0 * math.pi / 4.0,
     seed=0,
 )
+
+
+def ship_tow(**fields) -> Scenario:
+    """The LNG carrier towing the towfish (PD) on 10 elements, straight and level.
+
+    ``fields`` set any field of the Scenario.
+    """
+    settings = {"towing_end": "ship", "num_elements": 10, "towfish_controller": "pd"}
+    return straight_tow_scenario(**{**settings, **fields})
 
 
 def tow_point_kinematics(ship_state, wave_motion, lever_arm=LEVER_ARM, system=None):
@@ -200,12 +203,11 @@ def test_track_reports_its_state_as_a_level_vehicle_and_its_pose_without_feedthr
 
 
 def test_los_steers_a_prescribed_track_onto_its_second_leg():
-    scenario = Scenario(
+    scenario = straight_tow_scenario(
         towing_end="track",
         duration=120.0,
         num_elements=6,
         towfish_controller="pd",
-        towfish_depth_change=Schedule.constant(0.0),
         guidance=LosParams(waypoints=[[0.0, 0.0], [50.0, 0.0], [150.0, 100.0]], lookahead=40.0),
         log_period=0.5,
     )
@@ -282,16 +284,7 @@ def test_identified_model_finds_the_three_natural_periods(identified):
 @pytest.fixture(scope="module")
 def ship_runs():
     """The ship towing the towfish in SEA for 120 s, true and identified wave response."""
-    base = Scenario(
-        towing_end="ship",
-        duration=120.0,
-        num_elements=10,
-        towfish_controller="pd",
-        heading=Schedule.constant(0.0),
-        towfish_depth_change=Schedule.constant(0.0),
-        sea=SEA,
-        log_period=0.1,
-    )
+    base = ship_tow(duration=120.0, sea=SEA, log_period=0.1)
     return {
         response: simulate(dataclasses.replace(base, wave_response=response), progress=False)
         for response in ("true", "identified")
@@ -314,10 +307,7 @@ def test_identified_model_moves_the_tow_point_as_the_true_one(ship_runs):
 
 
 def test_the_ship_diagram_holds_every_part():
-    scenario = Scenario(
-        towing_end="ship",
-        num_elements=10,
-        towfish_controller="pd",
+    scenario = ship_tow(
         sea=SEA,
         wave_response="identified",
         guidance=LosParams(waypoints=[[0.0, 0.0], [500.0, 0.0], [1500.0, 400.0]]),
@@ -344,12 +334,11 @@ def test_the_ship_diagram_holds_every_part():
 
 
 def test_a_calm_sea_reproduces_still_water_bit_for_bit():
-    still = Scenario(
-        towing_end="ship",
+    still = ship_tow(
         duration=20.0,
         num_elements=8,
-        towfish_controller="pd",
         heading=Schedule(times=[0.0, 5.0, 15.0], values=[0.0, 0.0, 0.3]),
+        towfish_depth_change=Schedule(times=[0.0, 10.0], values=[0.0, 10.0], interpolation="step"),
     )
     calm_sea = IrregularSeaParams(spectrum=JonswapParams(significant_height=0.0))
     calm = dataclasses.replace(still, sea=calm_sea)
@@ -382,12 +371,9 @@ def test_a_short_run_in_a_moderate_sea_holds_the_towfish_depth(ship_runs):
 
 def test_statics_put_the_ship_tow_point_on_its_lever_arm():
     scenario = Scenario(towing_end="ship", heading=Schedule.constant(math.pi / 2), num_elements=8)
-    system = build_tow_system(scenario)
-    statics = solve_statics(scenario)
+    statics, system, context = steady_tow_system(scenario)
     expected = np.array([0.0, -138.0, center_of_gravity_depth() + 6.0])  # heading east
     np.testing.assert_allclose(statics.tow_point, expected, atol=1e-12)
-    context = system.diagram.CreateDefaultContext()
-    set_initial_state(system, context, statics)
     kinematics = system.ship_tow_point.GetOutputPort("kinematics").Eval(
         system.ship_tow_point.GetMyContextFromRoot(context)
     )

@@ -27,11 +27,12 @@ import math
 
 import numpy as np
 import pytest
+from conftest import straight_tow_scenario
 
 from tow_drake.cable import cases
 from tow_drake.cable.steady_tow import body_load, critical_angle, solve_steady_tow
 from tow_drake.params import CableParams, TowedBodyParams, WaterParams
-from tow_drake.scenarios import Scenario, Schedule, simulate, solve_statics
+from tow_drake.scenarios import Scenario, simulate, solve_statics
 from tow_drake.scenarios.statics import trim_towfish
 from tow_drake.vehicles import MarineVehicle
 from tow_drake.vehicles.kinematics import rotation_matrix
@@ -40,16 +41,12 @@ SPEEDS = (1.0, 2.0, 3.0, 4.0)  # (m/s)
 NEARLY_LIMP = CableParams(bending_stiffness=1.0)  # the default cable with EI = 1 N m^2
 
 
-def _straight(**fields) -> Scenario:
-    return Scenario(
-        heading=Schedule.constant(0.0), towfish_depth_change=Schedule.constant(0.0), **fields
-    )
-
-
 def _towfish_scenario(speed: float, **fields) -> Scenario:
     # the towing vehicle has no level trim at 1 m/s and 3 m (its stern planes cannot
     # hold its reserve buoyancy down): tow from a prescribed track there
-    return _straight(tow_speed=speed, towing_end="vehicle" if speed >= 1.25 else "track", **fields)
+    return straight_tow_scenario(
+        tow_speed=speed, towing_end="vehicle" if speed >= 1.25 else "track", **fields
+    )
 
 
 def _fish_derivative(scenario: Scenario, statics, tow_force) -> np.ndarray:
@@ -147,7 +144,7 @@ def test_ode_hangs_straight_in_still_water():
 # ---- (a) clump weight ---------------------------------------------------------------
 @pytest.mark.parametrize("speed", SPEEDS)
 def test_end_body_statics_agree_with_the_ode(speed):
-    scenario = _straight(
+    scenario = straight_tow_scenario(
         tow_speed=speed,
         towing_end="track",
         towed_body="clump_weight",
@@ -262,7 +259,9 @@ def test_statics_are_an_equilibrium_of_the_diagram_from_a_track():
     integral, pursuit guidance) stays at the statics: measured 1e-10 in the forces and
     below 1e-8 m in depth over 120 s.
     """
-    scenario = _straight(duration=60.0, towing_end="track", num_elements=10, log_period=0.5)
+    scenario = straight_tow_scenario(
+        duration=60.0, towing_end="track", num_elements=10, log_period=0.5
+    )
     deviations = _deviations(simulate(scenario, progress=False))
     assert deviations["depth"] < 1e-6 and deviations["pitch"] < 1e-6
     assert deviations["towfish_force"] < 1e-6 and deviations["towing_force"] < 1e-6
@@ -282,7 +281,7 @@ def test_long_straight_run_stays_near_the_statics():
     (exact ground speed) nothing drifts (the test above). The bounds are about twice the
     60 s values.
     """
-    scenario = _straight(duration=60.0, num_elements=10, log_period=0.5)
+    scenario = straight_tow_scenario(duration=60.0, num_elements=10, log_period=0.5)
     run = simulate(scenario, progress=False)
     deviations = _deviations(run)
     assert run.logs["towfish_state"].sample_times()[-1] == pytest.approx(60.0)

@@ -2,28 +2,17 @@
 
 import numpy as np
 import pytest
-from conftest import assert_result_folder
+from conftest import assert_result_folder, straight_tow_scenario
 from pydrake.systems.analysis import ResetIntegratorFromFlags, Simulator
 
 from tow_drake import MarineVehicle
 from tow_drake.linearization import steady_tow_system
-from tow_drake.scenarios import (
-    Scenario,
-    Schedule,
-    build_tow_system,
-    simulate,
-    solve_statics,
-)
+from tow_drake.scenarios import Scenario, build_tow_system, simulate, solve_statics
 
 
 @pytest.fixture(scope="module")
 def straight_tow():
-    scenario = Scenario(
-        duration=20.0,
-        heading=Schedule.constant(0.0),
-        towfish_depth_change=Schedule.constant(0.0),
-        log_period=0.5,
-    )
+    scenario = straight_tow_scenario(duration=20.0, log_period=0.5)
     return scenario, solve_statics(scenario)
 
 

@@ -115,17 +115,18 @@ def lqr_plant(model: VehicleParams, scenario: "Scenario") -> LinearModel:
     output ``towfish_heading_command`` (rad; a zero row without pursuit) and the neutral
     modes removed (positions relative to the towing vehicle).
     """
-    from tow_drake.linearization import PortEntry, Signal, linearize_diagram, linearize_tow_system
-    from tow_drake.scenarios.statics import set_initial_state, solve_statics
-    from tow_drake.scenarios.tow_system import build_tow_system
+    from tow_drake.linearization import (
+        PortEntry,
+        Signal,
+        linearize_diagram,
+        linearize_tow_system,
+        steady_tow_system,
+    )
 
     design = lqr_design_scenario(model, scenario)
     if design.towed_body != "towfish":
         raise ValueError("the LQR steers a towfish: Scenario.towed_body must be 'towfish'")
-    statics = solve_statics(design)
-    system = build_tow_system(design, towfish_depth=statics.towed_depth)
-    context = system.diagram.CreateDefaultContext()
-    set_initial_state(system, context, statics)
+    _, system, context = steady_tow_system(design)
     points = ["towfish_rudder", "towfish_elevator"]
     plant = linearize_tow_system(
         system, context, inputs=[], outputs=["towfish_depth"], break_loop=points
