@@ -37,7 +37,9 @@ with the waves at full height). What is computed:
 - cable tension at both ends (the tension at the first and last Gauss points,
   :func:`~tow_drake.sea.spectra.tension_statistics`: mean, standard deviation, extremes,
   slack events below 0 N);
-- PD against NN: the towfish's depth error (RMS and largest) and pitch standard deviation;
+- PD against NN: the towfish's depth error (RMS and largest) and pitch standard deviation
+  over the whole record (the course change included), and the standard deviations of the
+  depth error and pitch in the sea's band (what the waves cause);
 - identified against true: the tow point's heave and the towfish's depth of the two runs
   on the same waves, as a fit (100 (1 - |y_id - y| / |y - mean y|), %);
 - the real-time factor of every run.
@@ -81,6 +83,7 @@ from tow_drake.linearization import (
 from tow_drake.scenarios import Scenario, Schedule, simulate
 from tow_drake.scenarios.run import TowRun
 from tow_drake.sea.spectra import (
+    energetic_band,
     estimate_spectrum,
     state_space_frequency_response,
     tension_statistics,
@@ -173,13 +176,29 @@ def response_signals(run: TowRun, settle: float) -> dict[str, np.ndarray]:
     return signals
 
 
+def sea_band(spectrum: JonswapParams) -> tuple[float, float]:
+    """The sea's energetic band (rad/s): where its JONSWAP density is at least
+    :data:`TRANSFER_BAND_FRACTION` of the peak."""
+    omega = np.linspace(0.05, 5.0, 4000)
+    return energetic_band(omega, jonswap_spectrum(omega, spectrum), TRANSFER_BAND_FRACTION)
+
+
 def run_statistics(run: TowRun, settle: float) -> dict:
-    """Depth, pitch and tension statistics of one run (SI, JSON-serialisable)."""
+    """Depth, pitch and tension statistics of one run (SI, JSON-serialisable).
+
+    Besides the whole record's figures, the towfish's depth error and pitch in the sea's
+    band (:func:`sea_band`, through :func:`wave_band_filter`): what the waves cause, apart
+    from the course change and slow drift.
+    """
     s = response_signals(run, settle)
     t = s["time"]
     error = s["towfish_depth_error"]
+    dt = float(np.mean(np.diff(t)))
+    band_pass = wave_band_filter(dt, sea_band(run.scenario.sea.spectrum))
     out = {
         "tow_point_heave_std_m": float(np.std(s["tow_point_heave"])),
+        "towfish_depth_wave_band_error_std_m": float(np.std(band_pass(error))),
+        "towfish_pitch_wave_band_std_deg": float(np.degrees(np.std(band_pass(s["towfish_pitch"])))),
         "towfish_depth_std_m": float(np.std(s["towfish_depth"])),
         "towfish_depth_rms_error_m": float(np.sqrt(np.mean(error**2))),
         "towfish_depth_max_error_m": float(np.max(np.abs(error))),
@@ -415,8 +434,12 @@ def plot_spectra(runs: dict, sea_states: dict, settle: float, segment: float, pa
                 omega = np.linspace(0.05, 3.0, 400)
                 ax.semilogy(omega, jonswap_spectrum(omega, spectrum), "k:", label="JONSWAP")
             ax.set_xlim(0.0, 2.0)
-            peak = max(line.get_ydata().max() for line in ax.get_lines())
-            ax.set_ylim(peak * 1e-5, peak * 3.0)
+            # scaled to the wave band's peak (the course change's slow content runs higher)
+            peak = max(
+                np.max(np.asarray(line.get_ydata())[np.asarray(line.get_xdata()) > 0.2])
+                for line in ax.get_lines()
+            )
+            ax.set_ylim(peak * 1e-4, peak * 30.0)
             ax.set_xlabel("omega (rad/s)")
             ax.set_ylabel(label)
             ax.set_title(
@@ -592,6 +615,10 @@ def report(statistics: dict, comparisons: dict, transfers: dict, sea_states: dic
                 f"{nn['towfish_depth_max_error_m']:.4f}",
                 f"{pd['towfish_pitch_std_deg']:.3f}",
                 f"{nn['towfish_pitch_std_deg']:.3f}",
+                f"{1e3 * pd['towfish_depth_wave_band_error_std_m']:.2f}",
+                f"{1e3 * nn['towfish_depth_wave_band_error_std_m']:.2f}",
+                f"{pd['towfish_pitch_wave_band_std_deg']:.3f}",
+                f"{nn['towfish_pitch_wave_band_std_deg']:.3f}",
             ]
         )
     lines += markdown_table(
@@ -603,6 +630,10 @@ def report(statistics: dict, comparisons: dict, transfers: dict, sea_states: dic
             "max error PD (m)",
             "NN (m)",
             "pitch std PD (deg)",
+            "NN (deg)",
+            "wave-band depth error std PD (mm)",
+            "NN (mm)",
+            "wave-band pitch std PD (deg)",
             "NN (deg)",
         ],
         rows,

@@ -10,7 +10,11 @@ References, none built from the code under test:
   the linear deep-water wave p = rho g a e^{-kz} cos(...) taken by central differences;
 - the depth decay e^{-k d} between two depths;
 - the vehicle's wave wrench input: nu' changes by M^-1 w, the tow point's free
-  acceleration by R (dv' + dw' x r_T), and nothing at all with a zero wrench.
+  acceleration by R (dv' + dw' x r_T), and nothing at all with a zero wrench;
+- the band-limited fit: a known two-mode system's steady response to a sum of sinusoids,
+  evaluated from its transfer function (no simulation by the code under test);
+- the identified stand-in: the band of the sea's components as met by the vehicle, the
+  damping floor, and the simulated vehicle's own run in the same waves.
 """
 
 import dataclasses
@@ -26,10 +30,12 @@ from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput
 from tow_drake import HullCoefficients, MarineVehicle, PdAutopilot, VehicleParams, WaterParams
 from tow_drake.control.trim import ControllerTrim
 from tow_drake.sea.hull_wave_loads import (
+    DAMPING_FLOOR,
     EncounteredElevation,
     HullWaveLoads,
     StripWaveLoads,
     add_hull_wave_loads,
+    fit_band_limited_model,
     identify_vehicle_wave_response,
     sample_vehicle_wave_record,
 )
@@ -491,18 +497,38 @@ def test_identified_wave_response_predicts_another_seed():
     model = identify_vehicle_wave_response(sea, orders=range(4, 10), **RECORD)
     assert model.is_stable()
     assert model.info["record_seed"] == 1  # not the sea of the run (seed 0)
-    validation = sample_vehicle_wave_record(dataclasses.replace(sea, seed=2), **RECORD)
+    validation = sample_vehicle_wave_record(
+        dataclasses.replace(sea, seed=2), sample_period=model.dt, **RECORD
+    )
     motion = validation.y_clean - validation.y_clean.mean(axis=0)
     _, fit, _ = compare(model, validation.u, motion)
     print(
-        f"order {model.order} (feedthrough {model.info['feedthrough']}), validation fits "
-        f"(heave, roll, pitch) {np.round(fit, 1)} %, mean offset "
-        f"{np.round(model.info['mean_offset'], 4)}"
+        f"order {model.order}, validation fits (heave, roll, pitch) {np.round(fit, 1)} %, "
+        f"mean offset {np.round(model.info['mean_offset'], 4)}"
     )
-    # measured: heave 80 %, pitch 76 %; the linear model is limited by the autopilot's fins
-    # reaching their angle and rate limits in this sea (about 90 % at Hs 0.5 m) and by the
-    # causal form of a response the bow feels before the origin
-    assert fit[0] >= 72.0 and fit[2] >= 70.0
+    # measured: heave 71 %, roll 65 %, pitch 75 % (the free fit of feedthrough: 80 % and
+    # 76 % in heave and pitch, but not admissible); the linear model is limited by the
+    # autopilot's fins reaching their angle and rate limits in this sea (about 90 % at Hs
+    # 0.5 m) and by the causal form, here of relative degree two, of a response the bow
+    # feels before the origin
+    assert fit[0] >= 66.0 and fit[1] >= 55.0 and fit[2] >= 70.0
+    # this band (0.57 - 3.98 rad/s) holds the vehicle's roll mode: sqrt(W BG / I_eff) with
+    # I_eff = 1 / (M^-1)_44 (rigid body and added inertia), lightly damped (free decays:
+    # zeta 0.015 - 0.026 at 2 - 4 deg)
+    params = VehicleParams.towing_vehicle()
+    vehicle = MarineVehicle(params, WATER)
+    roll_inertia = 1.0 / np.linalg.inv(vehicle.mass_matrix)[3, 3]
+    roll_frequency = math.sqrt(
+        params.mass * WATER.gravity * params.center_of_mass[2] / roll_inertia
+    )
+    natural, damping, _ = model.damping()
+    lightest = int(np.argmin(damping))
+    print(
+        f"lightest pair {natural[lightest]:.3f} rad/s, zeta {damping[lightest]:.3f}; "
+        f"roll sqrt(W BG / I_eff) = {roll_frequency:.3f} rad/s"
+    )
+    assert natural[lightest] == pytest.approx(roll_frequency, rel=0.02)
+    assert 0.01 <= damping[lightest] <= 0.05
     # the stand-in: the elevation met on the calm-water track x = U t, into the model's
     # continuous Drake form (outputs and their rates), started at rest
     stand_in = _run_stand_in(model, dataclasses.replace(sea, seed=2), RECORD["duration"])
@@ -511,7 +537,166 @@ def test_identified_wave_response_predicts_another_seed():
     std_ratio = np.std(stand_in[settled, :3], axis=0) / np.std(motion[settled], axis=0)
     print(f"stand-in fits {np.round(stand_in_fit, 1)} %, std ratios {np.round(std_ratio, 3)}")
     # the vehicle wanders metres off its track over minutes, so the stand-in loses some of
-    # the phase, not the size of the heave and pitch (measured: fits 66 % and 68 %, std
-    # within 7 %; its roll, driven through sway and yaw, fares worse: fit 17 %, std +38 %)
+    # the phase, not the size of the heave and pitch (measured: fits 68 % and 72 %, std
+    # within 2 %; its roll, driven through sway and yaw, fares worse: fit 48 %, std +5 %)
     assert np.all(np.abs(std_ratio[[0, 2]] - 1.0) < 0.15)
     assert stand_in_fit[0] >= 60.0 and stand_in_fit[2] >= 60.0
+
+
+# ---- the band-limited fit and the identified stand-in ---------------------------------------
+
+
+def _two_mode_response(s):
+    """H(s) of a known system, 2 outputs: modes 1 rad/s (zeta 0.3) and 2 rad/s (zeta 0.5),
+    relative degree two (the s terms of the second output cancel at high frequency)."""
+    slow, fast = s * s + 0.6 * s + 1.0, s * s + 2.0 * s + 4.0
+    return np.array([1.0 / slow + 2.0 / fast, 0.5 * s / slow - 0.5 * s / fast])
+
+
+def test_identification_refuses_bad_arguments_before_recording():
+    sea = IrregularSeaParams(spectrum=TEST_SEA, direction=BOW_SEA, seed=0)
+    # the Tp 8 s sea met at 2 m/s reaches 3.98 rad/s: above half the Nyquist frequency of 0.5 s
+    with pytest.raises(ValueError, match=r"sample_period must be at most pi / \(2 omega_max\)"):
+        identify_vehicle_wave_response(sea, sample_period=0.5)
+    with pytest.raises(ValueError, match=r"orders must be integers in \[2, inf\)"):
+        identify_vehicle_wave_response(sea, orders=[1, 2])
+    with pytest.raises(ValueError, match=r"damping_floor must be in \(0.0, 1.0\)"):
+        identify_vehicle_wave_response(sea, damping_floor=1.0)
+
+
+def test_band_limited_fit_recovers_a_known_two_mode_system():
+    rng = np.random.default_rng(3)
+    count = 60
+    frequencies = np.sort(rng.uniform(0.5, 3.0, count))
+    amplitudes = rng.uniform(0.5, 1.0, count) / math.sqrt(count)
+    phases = rng.uniform(0.0, 2.0 * math.pi, count)
+    dt = 0.25
+    t = np.arange(2400) * dt
+    angles = np.outer(frequencies, t) + phases[:, np.newaxis]
+    u = amplitudes @ np.cos(angles)
+    response = _two_mode_response(1j * frequencies)  # the steady state, component by component
+    y = np.column_stack(
+        [(amplitudes * np.abs(h)) @ np.cos(angles + np.angle(h)[:, np.newaxis]) for h in response]
+    )
+    model = fit_band_limited_model(u[:1200], y[:1200], 4, dt, (0.4, 3.2))
+    _, fit, _ = compare(model, u[1200:], y[1200:])
+    a_c, b_c, c, d_c = model.to_continuous("foh")
+    poles = np.linalg.eigvals(a_c)
+    natural = np.abs(poles)
+    damping = -poles.real / natural
+    order = np.argsort(natural)
+    print(f"fits {np.round(fit, 2)} %, poles {natural[order]} rad/s, damping {damping[order]}")
+    # measured: 1.00002 and 2.0036 rad/s, zeta 0.30001 and 0.4931; the first-order hold's
+    # interpolation of the sinusoids between samples is the bias at 2 rad/s
+    assert natural[order][::2] == pytest.approx([1.0, 2.0], rel=5e-3)
+    assert damping[order][::2] == pytest.approx([0.3, 0.5], rel=3e-2)
+    assert np.all(fit >= 98.0)
+    probe = np.array([0.7, 1.0, 1.5, 2.0, 2.5])
+    modelled = np.array([c @ np.linalg.solve(1j * w * np.eye(4) - a_c, b_c) for w in probe])
+    assert np.max(np.abs(modelled[:, :, 0].T / _two_mode_response(1j * probe) - 1.0)) < 0.03
+    # relative degree two: neither the outputs nor their rates feed through
+    assert np.max(np.abs(d_c)) < 1e-12 and np.max(np.abs(c @ b_c)) < 1e-12
+    with pytest.raises(ValueError, match=r"band must satisfy .* pi / \(2 dt\) = 6.283"):
+        fit_band_limited_model(u, y, 4, dt, (0.4, 7.0))
+    with pytest.raises(ValueError, match=r"order must be an integer in \[2, inf\)"):
+        fit_band_limited_model(u, y, 1, dt, (0.4, 3.2))
+    with pytest.raises(ValueError, match=r"damping_floor must be in \(0.0, 1.0\)"):
+        fit_band_limited_model(u, y, 4, dt, (0.4, 3.2), damping_floor=0.0)
+
+
+SEAWAY_VEHICLE = dict(
+    towing_end="vehicle",
+    towing_controller="pd",
+    towfish_controller="pd",
+    num_elements=10,
+    duration=120.0,
+)
+
+
+@pytest.fixture(scope="module")
+def seaway_vehicle_runs():
+    """``scenarios/seaway_ship.yaml`` towed by the vehicle: simulated, and its stand-in."""
+    from pathlib import Path
+
+    from tow_drake import Scenario, simulate
+
+    path = Path(__file__).resolve().parents[1] / "scenarios" / "seaway_ship.yaml"
+    base = dataclasses.replace(Scenario.from_yaml(path), **SEAWAY_VEHICLE)
+    runs = {}
+    for response in ("true", "identified"):
+        scenario = dataclasses.replace(base, wave_response=response)
+        runs[response] = simulate(scenario, progress=False)  # the stand-in identifies first
+    return runs
+
+
+def test_identified_stand_in_is_physically_admissible(seaway_vehicle_runs):
+    run = seaway_vehicle_runs["identified"]
+    model = run.system.ship_motion_model
+    sea = dataclasses.replace(run.scenario.sea, seed=model.info["record_seed"])
+    # the encountered band: each component of the record's sea as met heading north at U
+    field = WaveField.irregular(sea, run.scenario.water)
+    met = np.abs(
+        field.frequencies - field.wavenumbers * run.scenario.tow_speed * math.cos(sea.direction)
+    )
+    a_c, b_c, c, d_c = model.to_continuous("foh")
+    poles = np.linalg.eigvals(a_c)
+    natural, damping = np.abs(poles), -poles.real / np.abs(poles)
+    order = np.argsort(natural)
+    print(
+        f"order {model.order}, dt {model.dt} s, band {met.min():.3f} - {met.max():.3f} rad/s, "
+        f"validation fits (heave, roll, pitch) {np.round(model.info['validation_fit_percent'], 1)} "
+        f"%, by order { ({k: round(v, 1) for k, v in model.info['order_fits'].items()}) }\n"
+        f"continuous poles {np.round(natural[order], 3)} rad/s, damping "
+        f"{np.round(damping[order], 3)}"
+    )
+    # every pole damped above the floor (0.01: under the vehicle's roll damping at sea
+    # amplitudes, its least damped mode; the free fit had 1e-4) and inside the excited band,
+    # far below the Nyquist frequency
+    assert DAMPING_FLOOR == 0.01 and np.all(damping >= DAMPING_FLOOR * (1.0 - 1e-9))
+    assert np.all(natural <= met.max() * (1.0 + 1e-9)) and np.all(natural >= met.min() * (1 - 1e-9))
+    assert met.max() <= 0.5 * math.pi / model.dt
+    # strictly proper with relative degree two: no feedthrough to the motion or its rate
+    assert np.max(np.abs(d_c)) < 1e-6 and np.max(np.abs(c @ b_c)) < 1e-6
+    # measured: heave 77 %, roll 69 %, pitch 79 % on the second half of the record
+    fits = model.info["validation_fit_percent"]
+    assert fits[0] >= 70.0 and fits[1] >= 60.0 and fits[2] >= 70.0
+    # the Diagram's rates integrate to its outputs (what the cable's end is given): Simpson's
+    # rule over two log periods h, within 4 % for a component at 3 rad/s (omega h = 1.5)
+    log = run.logs["ship_motion"]
+    times, motion = log.sample_times(), log.data()
+    step = times[1] - times[0]
+    settled = slice(int(20.0 / step), None)
+    for index in range(3):
+        change = motion[index, 2:] - motion[index, :-2]
+        rate = motion[3 + index]
+        integral = step / 3.0 * (rate[:-2] + 4.0 * rate[1:-1] + rate[2:])
+        assert fit_percent(change[settled], integral[settled]) >= 95.0
+
+
+def test_stand_in_towed_system_runs_and_heaves_as_the_simulated_vehicle(seaway_vehicle_runs):
+    true_run, stand_in = seaway_vehicle_runs["true"], seaway_vehicle_runs["identified"]
+    times = true_run.logs["tow_point"].sample_times()
+    assert np.array_equal(stand_in.logs["tow_point"].sample_times(), times)
+    vehicle = true_run.logs["tow_point"].data()
+    model = stand_in.logs["tow_point"].data()
+    assert np.all(np.isfinite(model)) and np.all(np.isfinite(stand_in.logs["tension"].data()))
+    settled = times >= 20.0  # the vehicle's start from its calm-water trim
+    heave = vehicle[2, settled] - vehicle[2, settled].mean()
+    heave_model = model[2, settled] - model[2, settled].mean()
+    ratio = np.std(heave_model) / np.std(heave)
+    fit = fit_percent(heave, heave_model)
+    rtf = {name: run.scenario.duration / run.wall_time for name, run in seaway_vehicle_runs.items()}
+    print(
+        f"tow-point heave std: vehicle {np.std(heave):.3f} m, stand-in "
+        f"{np.std(heave_model):.3f} m (ratio {ratio:.3f}), fit {fit:.1f} %; vertical speed "
+        f"max {np.abs(vehicle[5]).max():.2f} and {np.abs(model[5]).max():.2f} m/s; "
+        f"real-time factors {rtf}"
+    )
+    # measured: 0.600 m and 0.654 m (ratio 1.09), fit 51 %: the stand-in keeps the size of
+    # the tow point's heave; the vehicle's wander off the calm-water track and the cable's
+    # pull (the model is identified without it) take part of the phase
+    assert 0.8 < ratio < 1.25
+    assert fit >= 35.0
+    # from rest in a running sea the stand-in's tow point starts without a jump in velocity
+    assert abs(model[5, 0]) < 1e-6
+    assert np.abs(model[5]).max() < 1.5 * np.abs(vehicle[5]).max()
