@@ -30,11 +30,13 @@ from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput
 from tow_drake import HullCoefficients, MarineVehicle, PdAutopilot, VehicleParams, WaterParams
 from tow_drake.control.trim import ControllerTrim
 from tow_drake.sea.hull_wave_loads import (
-    DAMPING_FLOOR,
     EncounteredElevation,
     HullWaveLoads,
     StripWaveLoads,
     add_hull_wave_loads,
+)
+from tow_drake.sea.vehicle_wave_response import (
+    DAMPING_FLOOR,
     fit_band_limited_model,
     identify_vehicle_wave_response,
     sample_vehicle_wave_record,

@@ -203,7 +203,7 @@ class Scenario:
         vehicle with its hull's wave loads); or ``"identified"``: an LTI model identified
         from a simulated record of that model in the same sea state with other waves
         (seed ``sea.seed + 1``; :func:`~tow_drake.sea.ship_motion.identify_ship_motion`,
-        :func:`~tow_drake.sea.hull_wave_loads.identify_vehicle_wave_response`), run as a
+        :func:`~tow_drake.sea.vehicle_wave_response.identify_vehicle_wave_response`), run as a
         continuous system (:func:`~tow_drake.sea.ship_motion.wave_motion_system`); the
         towing vehicle is then a prescribed track at its depth, speed and heading with
         the identified heave, roll and pitch about it (its controller unused). Unused

@@ -237,7 +237,7 @@ def _add_towing_vehicle_in_sea(
     ``track``, the vehicle's stand-in at its depth, speed and heading): the wave elevation
     encountered at the track point (:class:`~tow_drake.sea.hull_wave_loads.
     EncounteredElevation`) drives the vehicle's wave response identified in the same sea
-    state on waves of seed ``sea.seed + 1`` (:func:`~tow_drake.sea.hull_wave_loads.
+    state on waves of seed ``sea.seed + 1`` (:func:`~tow_drake.sea.vehicle_wave_response.
     identify_vehicle_wave_response`, running straight at ``tow_speed`` and
     ``towing_depth`` without the cable's pull; kept per scenario sea, vehicle and water),
     as a continuous system (:func:`~tow_drake.sea.ship_motion.wave_motion_system`), and a
@@ -255,11 +255,8 @@ def _add_towing_vehicle_in_sea(
     tow_point : OutputPort or None
         The stand-in's tow-point kinematics (6); None for the simulated vehicle.
     """
-    from tow_drake.sea.hull_wave_loads import (
-        EncounteredElevation,
-        add_hull_wave_loads,
-        identify_vehicle_wave_response,
-    )
+    from tow_drake.sea.hull_wave_loads import EncounteredElevation, add_hull_wave_loads
+    from tow_drake.sea.vehicle_wave_response import identify_vehicle_wave_response
 
     s = scenario
     field = WaveField.irregular(s.sea, s.water)
