@@ -1,31 +1,54 @@
 """Identify the towed system's tow-point heave -> towfish depth model and compare it with the
 linearisation.
 
-The towing end is a prescribed track (``Scenario(towing_end="track")``) running straight
-at the tow speed; its depth command, and with it the tow point's depth (the track sets
-``z = z_d``), is a seeded band-limited random signal about the steady depth (flat spectrum
-between :data:`BAND`, standard deviation :data:`HEAVE_STD`, faded in over the first
-:data:`FADE_IN`), so the tow point heaves. The
-towfish holds its depth command with its autopilot. The run starts from the steady tow
+Experiment. The towing end is a prescribed track (``Scenario(towing_end="track")``)
+running straight at the tow speed; its depth command, and with it the tow point's depth
+(the track sets ``z = z_d``), is a seeded band-limited random signal about the steady depth
+(flat spectrum between :data:`BAND`, standard deviation :data:`HEAVE_STD`, faded in over
+the first :data:`FADE_IN`), so the tow point heaves. The towfish holds its depth command
+with its autopilot. The run starts from the steady tow
 (:func:`~tow_drake.scenarios.solve_statics`), is logged every :data:`SAMPLE_PERIOD`, and
 white measurement noise (:data:`NOISE_FRACTION` of its standard deviation) is added to the
 towfish depth. Input: the logged tow-point depth; output: the towfish depth, both as
 deviations from the operating point. First half: estimation; second half: validation.
+The heave is small-signal on purpose: what the linearisation leaves out grows with the
+amplitude (cable drag and the towfish's hydrodynamics are quadratic); at five times
+:data:`HEAVE_STD` it doubles what the linear model misses near the towfish's heave-pitch
+mode, and the identified poles move with it.
 
 Identification: :func:`tow_drake.sysid.n4sid` and :func:`tow_drake.sysid.ssest` at each
 order of :data:`ORDERS` with a block-Hankel horizon of :data:`HORIZON` samples (the
 automatic choice, at most 30 samples, spans less than a third of the dominant mode's
 period); the order of each method is the lowest whose validation fit is within
-:data:`ORDER_FIT_MARGIN` points of that method's best.
+:data:`ORDER_FIT_MARGIN` points of that method's best. ``ssest`` refines by variable
+projection (``separable=True``): the joint refinement of poles, B, C, D and initial state
+stops at its evaluation limit far from the optimum on this record (poles of a slow
+system sampled at 1 s crowd near z = 1), with validation fits within 0.1 point of each
+other and an identified heave-pitch pair that moves by 10 % with the noise realisation,
+and even with the rounding of the linear algebra; the separable one converges.
 
 Linearisation: :func:`~tow_drake.linearization.linearize_tow_system` of the same scenario
 at the same steady tow, input ``towing_depth_command`` (on a track it IS the tow-point
-depth), output ``towfish_depth``; neutral modes removed. Compared: the dominant pole pair
-(:meth:`~tow_drake.sysid.StateSpaceModel.dominant_mode` under the record's input, for the
-linear model on its first-order-hold discretisation), frequency and damping, against the
-bars :data:`FREQUENCY_BAR` and :data:`DAMPING_BAR`; every identified pole against the
-nearest linear mode (named by :func:`~tow_drake.linearization.modal_analysis`); the
-frequency responses over the excited band.
+depth), output ``towfish_depth``; neutral modes removed.
+
+The compared pole. In the excited band the linear model has one resonant pole pair, the
+towfish heave-pitch mode; the other modes there are overdamped (real) cable modes, whose
+modal terms in the towfish depth are far larger than the depth itself and cancel each
+other. An identified model of order 8-14 stands in for clusters of those real poles with
+near-critically damped pairs whose own modal terms are as large, so the pair with the
+largest own term (:meth:`~tow_drake.sysid.StateSpaceModel.modal_output_std`) is one of
+them, not the resonance, and which one changes with the order and the noise. The
+dominant pair is therefore, for the linear model (on its first-order-hold discretisation)
+and the identified models alike, :meth:`~tow_drake.sysid.StateSpaceModel.dominant_mode`
+with :data:`DOMINANCE`: among the resonant pairs (damping ratio below 1 / sqrt(2), where
+a pair's magnitude response has a peak) in the band of the estimation input, the one
+with the largest :meth:`~tow_drake.sysid.StateSpaceModel.modal_removal_loss`, the share
+of the model's response to that input that its other poles cannot reproduce without it.
+Compared: its natural frequency and damping ratio against the bars :data:`FREQUENCY_BAR`
+and :data:`DAMPING_BAR`; the linear pair's name (by
+:func:`~tow_drake.linearization.modal_analysis`); every identified pole against the
+nearest linear mode, with its removal loss and its own modal term; the frequency responses
+over :data:`BODE_BAND`.
 
 Writes into ``--output-dir``: ``bode.png``, ``poles.md``, ``orders.md``, ``summary.json``.
 
@@ -60,18 +83,19 @@ from tow_drake.viz.sysid_plots import plot_bode_comparison
 
 SAMPLE_PERIOD = 1.0  # (s) log and identification period; the input has nothing above 0.5 rad/s
 DURATION = 3000.0  # (s) 3000 samples: about 30 periods of the dominant mode
-HEAVE_STD = 0.05  # (m) tow-point heave: small-signal (0.5 m: the linear model fits 92 %)
+HEAVE_STD = 0.01  # (m) tow-point heave, small-signal (module docstring)
 BAND = (0.003, 0.5)  # (rad/s) flat band of the heave
 FADE_IN = 100.0  # (s) raised-cosine fade-in of the heave
 NOISE_FRACTION = 0.01  # measurement noise on the towfish depth, of its standard deviation
 HORIZON = 60  # (samples) block-Hankel horizon of n4sid
-ORDERS = tuple(range(4, 13))
+ORDERS = tuple(range(4, 15))
 QUICK_ORDERS = tuple(range(8, 13))
 ORDER_FIT_MARGIN = 0.5  # (fit points) lowest order within this of the method's best
 CABLE_TIME_STEP = 0.1  # (s) the implicit tie is stable and accurate at 100 ms
 FREQUENCY_BAR = 0.05  # relative, dominant natural frequency
 DAMPING_BAR = 0.20  # relative, dominant damping ratio
 BODE_BAND = (0.005, 0.3)  # (rad/s) where the response is compared (the response's band)
+DOMINANCE = {"measure": "removal_loss", "resonant": True}  # dominant_mode's options
 
 
 def parse_args(argv):
@@ -209,15 +233,29 @@ def linearised_model(scenario: Scenario):
     return full.without_neutral_modes(), modes, time.perf_counter() - started
 
 
-def continuous_poles(model: sysid.StateSpaceModel) -> list[dict]:
-    """Continuous equivalents s = ln(z) / dt of a model's poles, one row a pole or pair."""
+def continuous_poles(model: sysid.StateSpaceModel, u: np.ndarray) -> list[dict]:
+    """Continuous equivalents s = ln(z) / dt of a model's poles, one row a pole or pair.
+
+    Each row also holds the pole's :meth:`~tow_drake.sysid.StateSpaceModel.modal_removal_loss`
+    and :meth:`~tow_drake.sysid.StateSpaceModel.modal_output_std` (m) under input ``u``.
+    """
     natural, damping, s_poles = model.damping()
+    removal = model.modal_removal_loss(u)
+    own_term = model.modal_output_std(u)
     rows, seen = [], []
-    for wn, zeta, s in zip(natural, damping, s_poles, strict=True):
+    for wn, zeta, s, loss, std in zip(natural, damping, s_poles, removal, own_term, strict=True):
         if s.imag < -1e-12 or any(abs(s - t) < 1e-12 for t in seen):
             continue
         seen.append(s)
-        rows.append({"s": s, "omega_n": float(wn), "zeta": float(zeta)})
+        rows.append(
+            {
+                "s": s,
+                "omega_n": float(wn),
+                "zeta": float(zeta),
+                "removal_loss": float(loss),
+                "own_term_std_m": float(std),
+            }
+        )
     return sorted(rows, key=lambda r: r["omega_n"])
 
 
@@ -240,7 +278,7 @@ def identify(record: dict, orders, rng: np.random.Generator) -> dict:
     ue, ye, uv, yv = u[:half], y[:half], u[half:], y[half:]
     estimators = {
         "n4sid": lambda n: sysid.n4sid(ue, ye, n, SAMPLE_PERIOD, horizon=HORIZON),
-        "ssest": lambda n: sysid.ssest(ue, ye, n, SAMPLE_PERIOD, horizon=HORIZON),
+        "ssest": lambda n: sysid.ssest(ue, ye, n, SAMPLE_PERIOD, horizon=HORIZON, separable=True),
     }
     rows, models = [], {}
     for order in orders:
@@ -257,6 +295,8 @@ def identify(record: dict, orders, rng: np.random.Generator) -> dict:
                     "fit_validation_percent": fit,
                     "stable": model.is_stable(),
                     "time_s": elapsed,
+                    # least_squares status of ssest: 0 = stopped at the evaluation limit
+                    "optimiser_status": model.info.get("status"),
                 }
             )
     chosen = {}
@@ -276,9 +316,12 @@ def identify(record: dict, orders, rng: np.random.Generator) -> dict:
 
 
 def dominant(model: sysid.StateSpaceModel, u: np.ndarray) -> dict:
-    """Dominant pole pair under input ``u``: natural frequency (rad/s), damping ratio."""
-    period, zeta = sysid.dominant_mode_or_nan(model, u)
-    return {"omega_n_rad_s": 2.0 * math.pi / period, "damping_ratio": zeta}
+    """Dominant pole pair under input ``u`` (:data:`DOMINANCE`): natural frequency (rad/s),
+    damping ratio, and its continuous pole s (1/s, upper half-plane)."""
+    period, zeta = sysid.dominant_mode_or_nan(model, u, **DOMINANCE)
+    omega_n = 2.0 * math.pi / period
+    pole = complex(-zeta * omega_n, omega_n * math.sqrt(max(1.0 - zeta**2, 0.0)))
+    return {"omega_n_rad_s": omega_n, "damping_ratio": zeta, "s": pole}
 
 
 def linear_response(model, omega: np.ndarray) -> np.ndarray:
@@ -313,17 +356,20 @@ def plot_bode(models: dict, linear, path: Path) -> None:
     save_figure(fig, path, dpi=120)
 
 
-def pole_table(chosen_models: dict, linear_dominant: dict, dominants: dict, modes) -> str:
+def pole_table(
+    chosen_models: dict, linear_dominant: dict, dominants: dict, modes, u: np.ndarray
+) -> str:
     """Markdown: dominant pairs against the bars, then every identified pole."""
     lines = [
         "# Poles: identified vs linearised",
         "",
-        f"Dominant pair (bars: frequency {100 * FREQUENCY_BAR:.0f} %, damping "
+        f"Dominant pair: the resonant pair (damping ratio < 0.707) in the excited band with "
+        f"the largest removal loss (bars: frequency {100 * FREQUENCY_BAR:.0f} %, damping "
         f"{100 * DAMPING_BAR:.0f} %)",
         "",
         "| model | omega_n (rad/s) | zeta | frequency error | damping error | within bars |",
         "| --- | --- | --- | --- | --- | --- |",
-        f"| linearised | {linear_dominant['omega_n_rad_s']:.4f} | "
+        f"| linearised ({linear_dominant['mode']}) | {linear_dominant['omega_n_rad_s']:.4f} | "
         f"{linear_dominant['damping_ratio']:.3f} | - | - | - |",
     ]
     for name, row in dominants.items():
@@ -334,16 +380,19 @@ def pole_table(chosen_models: dict, linear_dominant: dict, dominants: dict, mode
         )
     lines += [
         "",
-        "Every identified pole (continuous equivalent) and the nearest linear mode",
+        "Every identified pole (continuous equivalent), its removal loss and own modal term "
+        "under the estimation input, and the nearest linear mode",
         "",
-        "| model | omega_n (rad/s) | zeta | nearest linear mode | its omega_n | its zeta |",
-        "| --- | --- | --- | --- | --- | --- |",
+        "| model | omega_n (rad/s) | zeta | removal loss | own term std (m) | nearest linear "
+        "mode | its omega_n | its zeta |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- |",
     ]
     for name, model in chosen_models.items():
-        for pole in continuous_poles(model):
+        for pole in continuous_poles(model, u):
             label, eigenvalue = nearest_mode(pole["s"], modes)
             lines.append(
-                f"| {name} | {pole['omega_n']:.4f} | {pole['zeta']:.3f} | {label} | "
+                f"| {name} | {pole['omega_n']:.4f} | {pole['zeta']:.3f} | "
+                f"{pole['removal_loss']:.3f} | {pole['own_term_std_m']:.2e} | {label} | "
                 f"{abs(eigenvalue):.4f} | {-eigenvalue.real / abs(eigenvalue):.3f} |"
             )
     return "\n".join(lines) + "\n"
@@ -352,13 +401,15 @@ def pole_table(chosen_models: dict, linear_dominant: dict, dominants: dict, mode
 def order_table(rows: list[dict], singular_values: np.ndarray) -> str:
     """Markdown: validation fit of each method and order; the singular values."""
     lines = [
-        "| method | order | validation fit (%) | stable | time (s) |",
-        "| --- | --- | --- | --- | --- |",
+        "| method | order | validation fit (%) | stable | converged | time (s) |",
+        "| --- | --- | --- | --- | --- | --- |",
     ]
     for r in rows:
+        status = r["optimiser_status"]
+        converged = "-" if status is None else ("yes" if status > 0 else "NO (evaluation limit)")
         lines.append(
             f"| {r['method']} | {r['order']} | {r['fit_validation_percent']:.2f} | "
-            f"{r['stable']} | {r['time_s']:.2f} |"
+            f"{r['stable']} | {converged} | {r['time_s']:.2f} |"
         )
     values = ", ".join(f"{v:.3g}" for v in singular_values[:16])
     lines += ["", f"Hankel singular values (horizon {HORIZON}): {values}"]
@@ -378,6 +429,7 @@ def run(quick: bool, seed: int) -> dict:
     _, yv = ident["y"]
     discrete = sysid.discretize((linear.A, linear.B, linear.C, linear.D), SAMPLE_PERIOD, "foh")
     linear_dominant = dominant(discrete, ue)
+    linear_dominant["mode"] = nearest_mode(linear_dominant["s"], modes)[0]
     linear_fit = float(sysid.compare(discrete, uv, yv)[1])
     chosen_models = {
         f"{method} order {order}": ident["models"][(method, order)]
@@ -411,6 +463,12 @@ def run(quick: bool, seed: int) -> dict:
     }
 
 
+def _without_pole(row: dict) -> dict:
+    """A dominant-pair row for JSON: the complex pole s dropped (its frequency and damping
+    are in the row)."""
+    return {k: v for k, v in row.items() if k != "s"}
+
+
 def summary_of(result: dict) -> dict:
     """The JSON summary (SI, units in the keys)."""
     scenario, record = result["scenario"], result["record"]
@@ -433,9 +491,13 @@ def summary_of(result: dict) -> dict:
         "horizon_samples": HORIZON,
         "orders": {k: int(v) for k, v in result["ident"]["chosen"].items()},
         "order_table": result["ident"]["rows"],
-        "linearised_dominant": result["linear_dominant"],
+        "dominance": (
+            "resonant pole pair (damping ratio < 1/sqrt(2)) in the band of the estimation "
+            "input with the largest modal removal loss"
+        ),
+        "linearised_dominant": _without_pole(result["linear_dominant"]),
         "linear_model_fit_validation_percent": result["linear_fit_validation_percent"],
-        "identified_dominant": result["dominants"],
+        "identified_dominant": {k: _without_pole(v) for k, v in result["dominants"].items()},
         "bars": {"frequency_relative": FREQUENCY_BAR, "damping_relative": DAMPING_BAR},
         "bode_band_rad_s": list(BODE_BAND),
         "bode_errors": result["bode"],
@@ -451,7 +513,11 @@ def main(argv=None) -> int:
     result = run(args.quick, args.seed)
     summary = summary_of(result)
     poles = pole_table(
-        result["chosen_models"], result["linear_dominant"], result["dominants"], result["modes"]
+        result["chosen_models"],
+        result["linear_dominant"],
+        result["dominants"],
+        result["modes"],
+        result["ident"]["u"][0],
     )
     orders = order_table(result["ident"]["rows"], result["ident"]["singular_values"])
     write_results(

@@ -14,7 +14,9 @@ the cable in its continuous mode: the scenario is run with ``cable_time_step=0.0
 - ``stability_map.png``: over tow speed 1-4 m/s and cable length 100-1000 m, the
   closed loop's slowest decay rate and the smallest damping ratio of its oscillatory
   modes below 2 Hz (cable axial and breathing modes excepted: structural modes whose
-  damping is the cable's own);
+  damping is the cable's own), each cable in elements of at most
+  :data:`MAP_MAX_ELEMENT_LENGTH` (and no fewer than the scenario's; see "Resolution of
+  the stability map");
 - ``summary.json``: the key figures, margins and the linearisation times (20 and 80
   elements, median of three).
 
@@ -34,6 +36,20 @@ drag ``c_n = 0.5 rho d C_n U_n`` per metre (U_n, U_t the flow's normal and tange
 components on the steady shape) and y = 0 at both ends; with the coefficients averaged
 along the cable this is an advection-diffusion problem whose slowest mode decays at
 ``lambda_1 = -[T (pi/L)^2 + (c_n U_t)^2 / (4 T)] / c_n``.
+
+Resolution of the stability map: a cell is converged when halving its element length
+changes no stability verdict and moves the slowest decay rate by less than 3 %. With a
+fixed 20 elements the long cables are not: at 500 m (25 m elements) the map showed an
+unstable first in-plane cable mode at 3 m/s and an unstable breathing (gradient-only)
+mode at 4 m/s, at 1000 m (50 m elements) unstable pendulum, breathing and kiting modes
+from 2 m/s; every one of them is an artefact of the element length. With 25 m elements
+the same ones appear on the 100 m and 250 m cables at 3-4 m/s, and with 12.5 m
+elements none is left on any cable: the whole map is stable, and halving to 6.25 m
+(160 elements at 1000 m) keeps every verdict and moves the slowest decay rate by at
+most 2.5 % (the 100 m cable at 2 m/s; below 1 % from 250 m on). Hence
+:data:`MAP_MAX_ELEMENT_LENGTH` = 12.5 m with at least the scenario's 20 elements
+(:func:`map_num_elements`). The smallest damping ratio, the towing vehicle's roll
+(0.005-0.02), converges more slowly: each halving raises it by up to 0.0005.
 
 ``--quick`` uses a 2x2 stability map and one timing repeat.
 """
@@ -57,6 +73,7 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource
 
 from tow_drake import Scenario
+from tow_drake._validation import require_positive
 from tow_drake.cable import AncfCable
 from tow_drake.io.results import write_results
 from tow_drake.linearization import (
@@ -73,6 +90,7 @@ LENGTHS = (100.0, 250.0, 500.0, 1000.0)  # (m)
 QUICK_SPEEDS, QUICK_LENGTHS = (1.0, 4.0), (100.0, 1000.0)
 STRUCTURAL = ("cable axial", "cable breathing (gradient only)")
 MAP_CUTOFF_HZ = 2.0
+MAP_MAX_ELEMENT_LENGTH = 12.5  # (m) longest cable element in the stability map (docstring)
 
 
 def parse_args(argv):
@@ -291,17 +309,40 @@ def mode_shape_plot(model, modes, path: Path) -> list[str]:
     return [mode.label for mode in chosen]
 
 
+def map_num_elements(length: float, minimum: int) -> int:
+    """Cable elements of a stability-map cell: at most :data:`MAP_MAX_ELEMENT_LENGTH` long.
+
+    Parameters
+    ----------
+    length : float
+        Cable length (m), > 0.
+    minimum : int
+        The fewest elements (the scenario's own number), >= 1.
+
+    Returns
+    -------
+    int
+        ``max(minimum, ceil(length / MAP_MAX_ELEMENT_LENGTH))``.
+    """
+    length = require_positive("length", length, "m")
+    if isinstance(minimum, bool) or not isinstance(minimum, int) or minimum < 1:
+        raise ValueError(f"minimum must be an integer in [1, inf) elements, got {minimum!r}")
+    return max(minimum, math.ceil(length / MAP_MAX_ELEMENT_LENGTH))
+
+
 def stability_map(base: Scenario, speeds, lengths) -> list[dict]:
     rows = []
     for length in lengths:
+        elements = map_num_elements(length, base.num_elements)
         for speed in speeds:
             scenario = dataclasses.replace(
                 base,
                 tow_speed=speed,
                 cable=dataclasses.replace(base.cable, length=length),
                 speed=None,
+                num_elements=elements,
             )
-            row = {"tow_speed_m_s": speed, "cable_length_m": length}
+            row = {"tow_speed_m_s": speed, "cable_length_m": length, "num_elements": elements}
             try:
                 _, system, context = steady_tow_system(scenario)
                 model = linearize_tow_system(system, context)
@@ -357,7 +398,7 @@ def map_plot(rows, speeds, lengths, path: Path) -> None:
             text = "n/a" if "error" in row else f"{row.get(key, float('nan')):.3g}"
             ax.text(speed, length, text, ha="center", va="center", fontsize=8, color="w")
         ax.set_xlabel("tow speed (m/s)")
-        ax.set_ylabel("cable length (m)")
+        ax.set_ylabel(f"cable length (m), elements <= {MAP_MAX_ELEMENT_LENGTH:g} m")
         ax.set_title(title, fontsize=10)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
@@ -502,6 +543,7 @@ def main(argv=None) -> dict:
         "margins": loop,
         "towfish_depth_dc_gain": float(np.real(frequency_response(depth_model, [1e-6])[0])),
         "stability_map": grid,
+        "stability_map_max_element_length_m": MAP_MAX_ELEMENT_LENGTH,
         "linearisation_time": timing,
         "notes": model.notes,
     }

@@ -44,6 +44,17 @@ __all__ = [
 ]
 
 MODAL_CONDITION_LIMIT = 1e8  # eigenvector condition above which simulation loops
+RESONANT_DAMPING = 1.0 / math.sqrt(2.0)  # a pole pair's magnitude response peaks only below
+DOMINANCE_MEASURES = ("output_std", "removal_loss")
+
+
+def check_dominance_measure(measure: str, u) -> None:
+    """Raise ValueError unless ``measure`` is one of :data:`DOMINANCE_MEASURES` and has the
+    input record it needs (``"removal_loss"`` needs ``u``)."""
+    if measure not in DOMINANCE_MEASURES:
+        raise ValueError(f"measure must be one of {DOMINANCE_MEASURES}, got {measure!r}")
+    if measure == "removal_loss" and u is None:
+        raise ValueError("measure 'removal_loss' needs an input record u")
 
 
 def _simulate_loop(A, B, C, D, u, x0) -> np.ndarray:
@@ -310,21 +321,123 @@ class StateSpaceModel(StateSpaceMatrices):
             values[mode] = float(np.sqrt(np.mean(contribution**2)))
         return values
 
-    def dominant_mode(self, u: np.ndarray | None = None) -> tuple[float, float]:
+    def modal_removal_loss(self, u: np.ndarray, candidates: np.ndarray | None = None) -> np.ndarray:
+        """Share of the model's response to ``u`` that its other poles cannot stand in for.
+
+        For each pole z_j (with its conjugate if complex) the forced response y_hat to ``u``
+        (from rest) is fitted again without it: the remaining modes keep their output
+        directions C v_k, their input couplings, D and an initial state are re-fitted by
+        linear least squares (:func:`least_squares_bdx0` on the real modal form), and the
+        value is ||y_hat - y_refit||^2 / ||y_hat||^2 (each output scaled by its RMS). A
+        pole the response needs has a large loss; a near-cancelled pair, or one of several
+        poles that share one stretch of the response (an identified pair standing in for a
+        cluster of real poles), has a small one, whatever the size of its own modal term
+        (:meth:`modal_output_std` counts cancelling terms at full size). Same order as
+        :meth:`poles`.
+
+        Parameters
+        ----------
+        u : ndarray, shape (N,) or (N, m)
+            Input record (units of the model's input).
+        candidates : ndarray of bool, shape (n,), optional
+            The poles (order of :meth:`poles`) to evaluate; the others are NaN. Default all.
+
+        Returns
+        -------
+        ndarray, shape (n,)
+            The loss of each pole, in [0, 1] (-).
+        """
+        u2 = as_signal("u", u)
+        if u2.shape[1] != self.num_inputs:
+            raise ValueError(f"u must have {self.num_inputs} channels, got {u2.shape[1]}")
+        poles = self.poles()
+        wanted = np.ones(poles.size, bool) if candidates is None else np.asarray(candidates)
+        if wanted.shape != poles.shape:
+            raise ValueError(f"candidates must have shape {poles.shape}, got {wanted.shape}")
+        eigenvalues, vectors = np.linalg.eig(self.A)
+        response = simulate(self.A, self.B, self.C, self.D, u2)
+        scale = np.sqrt(np.mean(response**2, axis=0))
+        scale = np.where(scale > 0.0, scale, 1.0)
+        target = response / scale
+        u_scale = np.sqrt(np.mean(u2**2, axis=0))
+        us = u2 / np.where(u_scale > 0.0, u_scale, 1.0)
+        feedthrough = bool(np.any(self.D != 0.0))
+        losses = np.full(poles.size, np.nan)
+        for index in np.flatnonzero(wanted):
+            if not np.isnan(losses[index]):
+                continue  # the other member of a pair already evaluated
+            pole = poles[index]
+            removed = np.zeros(eigenvalues.size, bool)
+            removed[int(np.argmin(np.abs(eigenvalues - pole)))] = True
+            if abs(pole.imag) > 0.0:
+                removed[int(np.argmin(np.abs(eigenvalues - np.conj(pole))))] = True
+            blocks, columns = [], []
+            for value, vector in zip(eigenvalues[~removed], vectors[:, ~removed].T, strict=True):
+                if value.imag < 0.0:
+                    continue  # its conjugate carries the pair
+                if value.imag > 0.0:  # A [Re v, Im v] = [Re v, Im v] [[a, b], [-b, a]]
+                    blocks.append(np.array([[value.real, value.imag], [-value.imag, value.real]]))
+                    columns += [vector.real, vector.imag]
+                else:
+                    blocks.append(np.array([[value.real]]))
+                    columns.append(vector.real)
+            if blocks:
+                A = scipy.linalg.block_diag(*blocks)
+                C = (self.C @ np.array(columns).T) / scale[:, np.newaxis]
+                B, D, x0 = least_squares_bdx0(A, C, us, target, feedthrough)
+                fitted = simulate(A, B, C, D, us, x0)
+            else:  # nothing left but the feedthrough
+                fitted = us @ np.linalg.lstsq(us, target, rcond=None)[0] if feedthrough else 0.0
+            loss = float(np.sum((target - fitted) ** 2) / np.sum(target**2))
+            losses[index] = loss
+            if abs(pole.imag) > 0.0:
+                losses[int(np.argmin(np.abs(poles - np.conj(pole))))] = loss
+        return losses
+
+    def dominant_mode(
+        self,
+        u: np.ndarray | None = None,
+        *,
+        measure: str = "output_std",
+        resonant: bool = False,
+    ) -> tuple[float, float]:
         """Natural period (s) and damping ratio of the dominant oscillatory pole pair.
 
         Dominant: the complex pair with the largest :meth:`residues`, or, if an input
-        record ``u`` is given, the largest :meth:`modal_output_std` under that input among
-        the pairs whose natural frequency lies in the input's band (where its Welch power
-        spectrum exceeds 1 % of its peak; all pairs if none does) — the pole pair that
-        carries the response, not a lightly damped or near-cancelled one outside the
-        excited band. Natural period 2 pi / |s| with s = ln(z) / dt. Raises ValueError if
-        the model has no complex pole pair.
+        record ``u`` is given, the largest weight under that input among the pairs whose
+        natural frequency lies in the input's band (where its Welch power spectrum exceeds
+        1 % of its peak; all pairs if none does) — the pole pair that carries the
+        response, not a lightly damped or near-cancelled one outside the excited band.
+        Natural period 2 pi / |s| with s = ln(z) / dt.
+
+        Parameters
+        ----------
+        u : ndarray, shape (N,) or (N, m), optional
+            Input record.
+        measure : {"output_std", "removal_loss"}
+            The weight under ``u``: :meth:`modal_output_std` (each mode's own term), or
+            :meth:`modal_removal_loss` (what the other poles cannot stand in for; robust to
+            mutually cancelling modal terms). ``"removal_loss"`` needs ``u``.
+        resonant : bool
+            Only resonant pairs: damping ratio below 1 / sqrt(2) (0.707), where a
+            second-order pair's magnitude response has a peak; a pair above it responds
+            as two real poles do (an identified model puts such pairs where the plant
+            has a cluster of overdamped modes).
+
+        Raises
+        ------
+        ValueError
+            If the model has no oscillatory (with ``resonant``: resonant) pole pair, for
+            an unknown ``measure``, or for ``"removal_loss"`` without ``u``.
         """
+        check_dominance_measure(measure, u)
         natural_frequency, damping_ratio, _ = self.damping()
         oscillatory = np.abs(self.poles().imag) > 1e-9
+        if resonant:
+            oscillatory &= damping_ratio < RESONANT_DAMPING
         if not oscillatory.any():
-            raise ValueError("the model has no oscillatory (complex) pole pair")
+            kind = f"resonant (damping ratio < {RESONANT_DAMPING:.3f})" if resonant else ""
+            raise ValueError(f"the model has no {kind or 'oscillatory (complex)'} pole pair")
         if u is None:
             weight = self.residues()
         else:
@@ -336,7 +449,10 @@ class StateSpaceModel(StateSpaceMatrices):
             in_band = (natural_frequency >= excited.min()) & (natural_frequency <= excited.max())
             if (oscillatory & in_band).any():
                 oscillatory &= in_band
-            weight = self.modal_output_std(u2)
+            if measure == "removal_loss":
+                weight = self.modal_removal_loss(u2, candidates=oscillatory)
+            else:
+                weight = self.modal_output_std(u2)
         index = int(np.argmax(np.where(oscillatory, weight, -1.0)))
         return 2.0 * math.pi / natural_frequency[index], float(damping_ratio[index])
 

@@ -9,9 +9,23 @@ focus. The tanh maps are scaled to a pole radius :data:`POLE_RADIUS_LIMIT` < 1 (
 margin): see :func:`_to_unconstrained`. :class:`BlockDiagonalModel` holds the
 parametrisation and its simulation, :func:`block_jacobian` its analytic Jacobian.
 
+Separable refinement (``ssest(..., separable=True)``, one output): for fixed poles the
+output is linear in (B, D, x0) once each block's C is fixed to [1, 0] (the companion
+block is then in observable form, so any numerator is reached through B), so those are
+eliminated by linear least squares at every step and Levenberg-Marquardt moves the n
+pole parameters alone (variable projection, Golub and Pereyra 1973), with Kaufman's
+Jacobian ``(I - Q Q^T) d y_hat / d q`` (Q an orthonormal basis of the regressors). The
+joint parametrisation has a redundant scaling between B and C in every block and, with
+the poles of a finely sampled slow system crowded near z = 1, it can stop at its
+evaluation limit well before the optimum; the separable one reaches it in tens of steps.
+
 References
 ----------
 Ljung, L. (1999). System Identification: Theory for the User, 2nd ed. Prentice Hall.
+Golub, G. H., Pereyra, V. (1973). The differentiation of pseudo-inverses and nonlinear
+least squares problems whose variables separate. SIAM J. Numer. Anal. 10(2), 413-432.
+Kaufman, L. (1975). A variable projection method for solving separable nonlinear least
+squares problems. BIT 15, 49-57.
 """
 
 from __future__ import annotations
@@ -311,6 +325,7 @@ def ssest(
     horizon: int | None = None,
     feedthrough: bool = True,
     max_evaluations: int | None = None,
+    separable: bool = False,
 ) -> StateSpaceModel:
     """Output-error (simulation-focus prediction-error) estimate of a stable state-space model.
 
@@ -328,16 +343,29 @@ def ssest(
         Starting model of order ``order`` (e.g. from n4sid with other options).
     max_evaluations : int, optional
         Limit on residual evaluations (default 400).
+    separable : bool
+        Eliminate B, D and x0 by linear least squares at every step and optimise the
+        poles alone (variable projection, module docstring); one output only. Default
+        False (all parameters jointly).
 
     Returns
     -------
     StateSpaceModel
-        ``method="ssest"``; ``info`` holds the cost, number of evaluations and status.
+        ``method="ssest"`` (``"ssest-separable"`` with ``separable``); ``info`` holds the
+        cost, number of evaluations and status.
+
+    Raises
+    ------
+    ValueError
+        As :func:`n4sid`; a mismatched ``initial_model``; ``separable`` with more than one
+        output.
     """
     dt = require_positive("dt", dt, "s")
     order = as_order(order)
     u2, y2 = as_pair(u, y)
     m, p = u2.shape[1], y2.shape[1]
+    if separable and p != 1:
+        raise ValueError(f"separable=True needs one output (p = 1), got {p} outputs")
     if initial_model is None:
         initial_model = n4sid(
             u2, y2, order, dt, weighting=weighting, horizon=horizon, feedthrough=feedthrough
@@ -369,17 +397,21 @@ def ssest(
         return (structure.simulate(theta, us) - data).ravel()
 
     start_cost = float(np.sum(residual(theta0) ** 2))
-    result = scipy.optimize.least_squares(
-        residual,
-        theta0,
-        jac=lambda theta: block_jacobian(structure, theta, us),
-        method="lm",
-        x_scale="jac",
-        max_nfev=max_evaluations or 400,
-        xtol=1e-10,
-        ftol=1e-12,
-    )
-    A, B, C, D, x0 = structure.matrices(result.x)
+    if separable:
+        result, theta = _separable_refinement(structure, theta0, us, ys, max_evaluations or 400)
+    else:
+        result = scipy.optimize.least_squares(
+            residual,
+            theta0,
+            jac=lambda theta: block_jacobian(structure, theta, us),
+            method="lm",
+            x_scale="jac",
+            max_nfev=max_evaluations or 400,
+            xtol=1e-10,
+            ftol=1e-12,
+        )
+        theta = result.x
+    A, B, C, D, x0 = structure.matrices(theta)
     B, C, D = unscale(B, C, D, u_scale, y_scale)
     return StateSpaceModel(
         A,
@@ -390,7 +422,7 @@ def ssest(
         x0=x0,
         singular_values=initial_model.singular_values,
         horizon=initial_model.horizon,
-        method="ssest",
+        method="ssest-separable" if separable else "ssest",
         info={
             "initial_cost": start_cost,
             "cost": float(2.0 * result.cost),
@@ -399,3 +431,71 @@ def ssest(
             "message": str(result.message),
         },
     )
+
+
+def _separable_refinement(
+    structure: BlockDiagonalModel,
+    theta0: np.ndarray,
+    u: np.ndarray,
+    y: np.ndarray,
+    max_evaluations: int,
+):
+    """Variable projection over the pole parameters of a one-output ``structure``.
+
+    Each block's C is fixed to [1, 0] (a scalar block's to [1]); for given pole parameters
+    q the regressors Phi(q) of (B, D, x0) are the corresponding columns of
+    :func:`block_jacobian` (the output is linear in them), theta_lin = Phi^+ y, and the
+    residual Phi theta_lin - y goes to Levenberg-Marquardt with Kaufman's Jacobian
+    (I - Q Q^T) d y_hat / d q.
+
+    Returns
+    -------
+    result : scipy.optimize.OptimizeResult
+        Of the pole parameters.
+    theta : ndarray
+        The full parameter vector of ``structure`` at the optimum (poles, B, C, D, x0).
+    """
+    n, m, p = structure.n, structure.m, structure.p
+    C = np.zeros((p, n))
+    C[0, np.cumsum([0, *structure.sizes[:-1]])] = 1.0
+    poles = slice(0, n)
+    linear = np.ones(theta0.size, bool)
+    linear[poles] = False
+    linear[n + n * m : n + n * m + p * n] = False  # C is fixed
+    cache: dict = {}
+
+    def solve(q: np.ndarray) -> dict:
+        key = q.tobytes()
+        if key not in cache:
+            theta = theta0.copy()
+            theta[poles] = q
+            theta[n + n * m : n + n * m + p * n] = C.ravel()
+            theta[linear] = 0.0
+            regressors = block_jacobian(structure, theta, u)[:, linear]
+            left, values, _ = np.linalg.svd(regressors, full_matrices=False)
+            basis = left[:, values > values[0] * 1e-10]
+            theta[linear] = np.linalg.lstsq(regressors, y.ravel(), rcond=None)[0]
+            cache.clear()
+            cache[key] = {"theta": theta, "regressors": regressors, "basis": basis}
+        return cache[key]
+
+    def residual(q: np.ndarray) -> np.ndarray:
+        entry = solve(q)
+        return entry["regressors"] @ entry["theta"][linear] - y.ravel()
+
+    def jacobian(q: np.ndarray) -> np.ndarray:
+        entry = solve(q)
+        sensitivity = block_jacobian(structure, entry["theta"], u)[:, poles]
+        return sensitivity - entry["basis"] @ (entry["basis"].T @ sensitivity)
+
+    result = scipy.optimize.least_squares(
+        residual,
+        theta0[poles],
+        jac=jacobian,
+        method="lm",
+        x_scale="jac",
+        max_nfev=max_evaluations,
+        xtol=1e-10,
+        ftol=1e-12,
+    )
+    return result, solve(result.x)["theta"]

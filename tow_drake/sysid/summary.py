@@ -15,7 +15,7 @@ from collections.abc import Callable, Iterable, Mapping
 import numpy as np
 
 from tow_drake.sysid.metrics import compare
-from tow_drake.sysid.model import StateSpaceModel
+from tow_drake.sysid.model import StateSpaceModel, check_dominance_measure
 from tow_drake.sysid.records import Record
 
 __all__ = ["describe_model", "dominant_mode_or_nan", "order_table", "step_character"]
@@ -54,14 +54,21 @@ def step_character(model: StateSpaceModel, duration: float = 600.0) -> dict:
 
 
 def dominant_mode_or_nan(
-    model: StateSpaceModel, u: np.ndarray | None = None
+    model: StateSpaceModel,
+    u: np.ndarray | None = None,
+    *,
+    measure: str = "output_std",
+    resonant: bool = False,
 ) -> tuple[float, float]:
     """:meth:`StateSpaceModel.dominant_mode` (period s, damping ratio), or (nan, nan).
 
-    NaN when the model has no oscillatory (complex) pole pair.
+    ``measure`` and ``resonant`` as :meth:`StateSpaceModel.dominant_mode`. NaN when the
+    model has no oscillatory (with ``resonant``: resonant) pole pair; a bad ``measure``
+    still raises ValueError.
     """
+    check_dominance_measure(measure, u)
     try:
-        return model.dominant_mode(u)
+        return model.dominant_mode(u, measure=measure, resonant=resonant)
     except ValueError:
         return math.nan, math.nan
 
