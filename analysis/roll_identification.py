@@ -45,7 +45,7 @@ from tow_drake.sea.ship_in_waves import (
     sample_roll_record,
 )
 from tow_drake.sea.ship_roll import linear_state_space, roll_coefficients, roll_frequency_response
-from tow_drake.sea.waves import IrregularSeaParams, RegularWaveParams, WaveField
+from tow_drake.sea.waves import IrregularSeaParams, RegularWaveParams, WaveField, WaveLoads
 from tow_drake.sysid import Record
 from tow_drake.viz import sysid_plots
 from tow_drake.viz.plots import save_figure
@@ -62,7 +62,7 @@ NONLINEAR_RECORD = "regular wave, nonlinear roll"
 def heave_roll_pitch_record(name: str, field: WaveField, duration: float, rng) -> Record:
     """Drake: wave loads -> 3-DOF ship; u = [elevation, roll moment], y = motion (noisy)."""
     builder = DiagramBuilder()
-    source, ship = add_heave_roll_pitch_in_waves(builder, field)
+    source, ship = add_heave_roll_pitch_in_waves(builder, WaveLoads(field))
     return sysid.sample_record(
         name,
         builder,

@@ -37,7 +37,13 @@ from tow_drake.io.results import atomic_output_dir
 from tow_drake.sea.ship_in_waves import SAMPLE_PERIOD, sample_roll_record
 from tow_drake.sea.ship_roll import ShipParams, ShipRoll, roll_coefficients
 from tow_drake.sea.tow_point import TowPoint, hold_reconstruction_filter
-from tow_drake.sea.waves import IrregularSeaParams, JonswapParams, WaveField, WaveLoadSource
+from tow_drake.sea.waves import (
+    IrregularSeaParams,
+    JonswapParams,
+    WaveField,
+    WaveLoads,
+    WaveLoadSource,
+)
 from tow_drake.viz.animation import MeshcatRecorder
 from tow_drake.viz.plots import save_figure
 
@@ -56,7 +62,7 @@ def build_diagram(model: sysid.StateSpaceModel, seed: int, tow_point_arm, roll_a
     """Waves -> identified discrete roll -> filter -> tow point; true roll beside it."""
     builder = DiagramBuilder()
     field = WaveField.irregular(IrregularSeaParams(spectrum=SEA, seed=seed))
-    source = builder.AddSystem(WaveLoadSource(field))
+    source = builder.AddSystem(WaveLoadSource(WaveLoads(field)))
     source.set_name("waves")
     identified = builder.AddSystem(model.to_drake())
     identified.set_name("identified_roll")

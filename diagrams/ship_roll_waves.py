@@ -36,7 +36,7 @@ from pydrake.systems.primitives import LogVectorOutput
 from tow_drake.io.results import write_results
 from tow_drake.sea.ship_in_waves import add_roll_in_waves
 from tow_drake.sea.ship_roll import ShipParams, roll_coefficients, roll_frequency_response
-from tow_drake.sea.waves import IrregularSeaParams, RegularWaveParams, WaveField
+from tow_drake.sea.waves import IrregularSeaParams, RegularWaveParams, WaveField, WaveLoads
 from tow_drake.simulation import run_with_progress
 from tow_drake.viz.animation import MeshcatRecorder
 
@@ -52,7 +52,9 @@ WATER_LENGTH = 500.0  # m
 def simulate_sea(wave_field: WaveField, ship: ShipParams, duration: float, label: str) -> dict:
     """Simulate wave -> roll for both model variants; return the logs as arrays."""
     builder = DiagramBuilder()
-    source, rolls = add_roll_in_waves(builder, wave_field, ship, variants=("linear", "nonlinear"))
+    source, rolls = add_roll_in_waves(
+        builder, WaveLoads(wave_field, ship), variants=("linear", "nonlinear")
+    )
     source.set_name("waves")
     loggers = {}
     for variant, roll in rolls.items():

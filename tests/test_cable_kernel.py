@@ -212,7 +212,8 @@ def test_sinking_cable_reaches_terminal_velocity_in_time() -> None:
     q0 = model.straight_configuration([0.0, 0.0, 0.0], [params.length, 0.0, 0.0])
 
     def rhs(_t: float, y: np.ndarray) -> np.ndarray:
-        return np.concatenate([y[size:], model.accelerations(y[:size], y[size:])])
+        q, v = y[:size], y[size:]
+        return np.concatenate([v, model.accelerations(q, model.generalized_force(q, v))])
 
     def jacobian(_t: float, y: np.ndarray) -> np.ndarray:
         stiffness, damping = model.tangents(y[:size], y[size:])

@@ -27,8 +27,8 @@ from pydrake.systems.analysis import ResetIntegratorFromFlags, Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput
 
-from tow_drake import HullCoefficients, MarineVehicle, PdAutopilot, VehicleParams, WaterParams
-from tow_drake.control.trim import ControllerTrim
+from tow_drake import HullCoefficients, MarineVehicle, VehicleParams, WaterParams
+from tow_drake.control.straight_run import add_autopilot_straight_run
 from tow_drake.sea.hull_wave_loads import (
     EncounteredElevation,
     HullWaveLoads,
@@ -44,7 +44,6 @@ from tow_drake.sea.vehicle_wave_response import (
 from tow_drake.sea.waves import IrregularSeaParams, JonswapParams, RegularWaveParams, WaveField
 from tow_drake.sysid import compare, fit_percent
 from tow_drake.vehicles.kinematics import rotation_matrix
-from tow_drake.vehicles.trim import trim_straight_run
 
 WATER = WaterParams()
 RHO = WATER.density
@@ -256,7 +255,7 @@ def _calm(field: WaveField) -> WaveField:
 
 def test_calm_sea_gives_an_exactly_zero_wrench_and_elevation():
     field = _calm(WaveField.irregular(IrregularSeaParams(spectrum=TEST_SEA), WATER))
-    system = HullWaveLoads(field, VehicleParams.towing_vehicle(), WATER)
+    system = HullWaveLoads(StripWaveLoads(field, VehicleParams.towing_vehicle(), WATER))
     context = system.CreateDefaultContext()
     system.GetInputPort("vehicle_state").FixValue(context, _state(z=3.0, theta=0.1))
     for t in (0.0, 17.3):
@@ -268,7 +267,7 @@ def test_calm_sea_gives_an_exactly_zero_wrench_and_elevation():
 def test_elevation_outputs_are_the_wave_at_the_moving_point():
     _, field = _regular(150.0, 2.2)
     point = EncounteredElevation(field)
-    loads = HullWaveLoads(field, VehicleParams.towing_vehicle(), WATER)
+    loads = HullWaveLoads(StripWaveLoads(field, VehicleParams.towing_vehicle(), WATER))
     contexts = point.CreateDefaultContext(), loads.CreateDefaultContext()
     state = _state(x=12.0, y=-7.0, z=3.0)
     point.GetInputPort("position").FixValue(contexts[0], state[:3])
@@ -295,33 +294,15 @@ def _autopilot_run(vehicle, wave_field=None, duration=20.0, connect_zero=False):
     elif connect_zero:
         zero = builder.AddSystem(ConstantVectorSource(np.zeros(6)))
         builder.Connect(zero.get_output_port(), vehicle.GetInputPort("wave_wrench"))
-    pilot = builder.AddSystem(PdAutopilot.for_vehicle(vehicle))
-    reference = builder.AddSystem(ConstantVectorSource(np.array([3.0, 0.0, 2.0])))
-    builder.Connect(vehicle.GetOutputPort("state"), pilot.GetInputPort("vehicle_state"))
-    builder.Connect(reference.get_output_port(), pilot.GetInputPort("reference"))
-    builder.Connect(
-        pilot.GetOutputPort("actuator_command"), vehicle.GetInputPort("actuator_command")
-    )
+    run = add_autopilot_straight_run(builder, vehicle, 2.0, 3.0)
     logger = LogVectorOutput(vehicle.GetOutputPort("state"), builder, 0.1)
-    diagram = builder.Build()
-    trim = trim_straight_run(MarineVehicle(vehicle.params, vehicle.water), 2.0, 3.0)
-    simulator = Simulator(diagram)
+    simulator = Simulator(builder.Build())
     context = simulator.get_mutable_context()
-    vehicle.set_state(vehicle.GetMyMutableContextFromRoot(context), trim.eta, trim.nu, trim.command)
-    pilot.set_trim(
-        pilot.GetMyMutableContextFromRoot(context),
-        ControllerTrim(
-            pitch=trim.pitch,
-            fin=trim.stern_plane,
-            surge=float(trim.nu[0]),
-            thrust=trim.thrust,
-            speed_command=2.0,
-        ),
-    )
+    run.set_initial_state(context)
     ResetIntegratorFromFlags(simulator, "runge_kutta3", 0.1)
     simulator.AdvanceTo(duration)
     log = logger.FindLog(context)
-    return log.sample_times(), log.data(), trim, simulator
+    return log.sample_times(), log.data(), run.trim, simulator
 
 
 def test_zero_wave_wrench_reproduces_the_default_vehicle_bit_for_bit():
@@ -633,7 +614,7 @@ def seaway_vehicle_runs():
 
 def test_identified_stand_in_is_physically_admissible(seaway_vehicle_runs):
     run = seaway_vehicle_runs["identified"]
-    model = run.system.ship_motion_model
+    model = run.system.ship.motion_model
     sea = dataclasses.replace(run.scenario.sea, seed=model.info["record_seed"])
     # the encountered band: each component of the record's sea as met heading north at U
     field = WaveField.irregular(sea, run.scenario.water)

@@ -473,10 +473,10 @@ def test_adaptation_lowers_the_tracking_error_on_an_off_nominal_plant(name):
 
 
 def test_construction_and_validation():
-    towing = NnAdaptiveController.for_vehicle(VehicleParams.towing_vehicle())
+    towing = NnAdaptiveController(VehicleParams.towing_vehicle())
     assert towing.GetOutputPort("actuator_command").size() == 3
     assert towing.gains == NnGains.thesis_towing_vehicle()
-    fish = NnAdaptiveController.for_vehicle(VehicleParams.towfish(), WaterParams())
+    fish = NnAdaptiveController(VehicleParams.towfish(), WaterParams())
     assert fish.GetOutputPort("actuator_command").size() == 2
     assert fish.GetOutputPort("adaptation").size() == 10
     assert fish.pitch_model.control < 0  # a positive elevator pitches the nose down

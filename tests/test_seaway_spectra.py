@@ -40,6 +40,7 @@ from tow_drake.sea.waves import (
     IrregularSeaParams,
     JonswapParams,
     WaveField,
+    WaveLoads,
     WaveLoadSource,
     deep_water_wavenumber,
     jonswap_spectrum,
@@ -117,7 +118,7 @@ def chain():
 
     x, y, _ = STERN_LEVER_ARM
     builder = DiagramBuilder()
-    loads = builder.AddNamedSystem("wave_loads", WaveLoadSource(field))
+    loads = builder.AddNamedSystem("wave_loads", WaveLoadSource(WaveLoads(field)))
     ship = builder.AddNamedSystem("ship", ShipHeaveRollPitch())
     # small rotations: the tow point's z moves by heave + y phi - x theta (NED, +down)
     stern = builder.AddNamedSystem("stern_heave", MatrixGain(np.array([[1.0, y, -x]])))

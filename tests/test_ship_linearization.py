@@ -177,7 +177,7 @@ def test_linear_ship_tow_predicts_the_towfish_depth_under_sinusoidal_ship_motion
     scenario = dataclasses.replace(system.scenario, **NONLINEAR_CABLE)
     driven = build_tow_system(scenario, towfish_depth=statics.towed_depth)
     monkeypatch.undo()
-    assert driven.ship_motion is source, "the zero wave-motion source was not replaced"
+    assert driven.ship.motion is source, "the zero wave-motion source was not replaced"
     simulator = Simulator(driven.diagram)
     driven_context = simulator.get_mutable_context()
     set_initial_state(driven, driven_context, statics)

@@ -328,8 +328,8 @@ def test_the_ship_diagram_holds_every_part():
     assert count(ShipHeaveRollPitch) == 0
     # MatrixGain (the pursuit's selector) is a LinearSystem too: the exact type here
     linear = [part for part in systems if type(part) is LinearSystem]
-    assert len(linear) == 1 and linear[0] is system.ship_motion
-    np.testing.assert_allclose(linear[0].A(), system.ship_motion_model.to_continuous("foh")[0])
+    assert len(linear) == 1 and linear[0] is system.ship.motion
+    np.testing.assert_allclose(linear[0].A(), system.ship.motion_model.to_continuous("foh")[0])
     assert {"ship_motion", "wave_elevation", "tow_point", "ship_state"} <= set(system.loggers)
 
 
@@ -374,8 +374,8 @@ def test_statics_put_the_ship_tow_point_on_its_lever_arm():
     statics, system, context = steady_tow_system(scenario)
     expected = np.array([0.0, -138.0, center_of_gravity_depth() + 6.0])  # heading east
     np.testing.assert_allclose(statics.tow_point, expected, atol=1e-12)
-    kinematics = system.ship_tow_point.GetOutputPort("kinematics").Eval(
-        system.ship_tow_point.GetMyContextFromRoot(context)
+    kinematics = system.ship.tow_point.GetOutputPort("kinematics").Eval(
+        system.ship.tow_point.GetMyContextFromRoot(context)
     )
     np.testing.assert_allclose(kinematics[:3], statics.tow_point, atol=1e-12)
     np.testing.assert_allclose(kinematics[3:], statics.velocity, atol=1e-12)

@@ -189,7 +189,7 @@ def test_regular_wave_drives_roll_to_analytic_amplitude():
     wave = RegularWaveParams()
     omega = wave.frequency()
     builder = DiagramBuilder()
-    source_system, rolls = add_roll_in_waves(builder, WaveField.regular(wave))
+    source_system, rolls = add_roll_in_waves(builder, WaveLoads(WaveField.regular(wave)))
     roll = rolls["linear"]
     logger = LogVectorOutput(roll.GetOutputPort("roll_angle"), builder, 0.5)
     simulator = Simulator(builder.Build())
@@ -259,7 +259,7 @@ def test_oblique_wave_keeps_heave_roll_pitch_on_analytic_steady_orbit():
     a, b, c, _ = heave_roll_pitch_state_space()
     steady = np.linalg.solve(1j * omega * np.eye(6) - a, b @ phasor)
     builder = DiagramBuilder()
-    ship = add_heave_roll_pitch_in_waves(builder, WaveField.regular(wave)).ship
+    ship = add_heave_roll_pitch_in_waves(builder, WaveLoads(WaveField.regular(wave))).ship
     logger = LogVectorOutput(ship.GetOutputPort("motion"), builder, 0.25)
     simulator = Simulator(builder.Build())
     simulator.get_mutable_context().SetContinuousState(steady.real)
@@ -290,7 +290,7 @@ def test_jonswap_sea_drives_roll_on_analytic_superposition():
         axis=1,
     )  # (2, n)
     builder = DiagramBuilder()
-    roll = add_roll_in_waves(builder, field).rolls["linear"]
+    roll = add_roll_in_waves(builder, WaveLoads(field)).rolls["linear"]
     logger = LogVectorOutput(roll.GetOutputPort("roll_angle"), builder, 0.5)
     simulator = Simulator(builder.Build())
     simulator.get_mutable_context().SetContinuousState(states.sum(axis=1).real)

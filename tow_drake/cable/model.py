@@ -309,6 +309,7 @@ class AncfCableModel:
         q: np.ndarray,
         v: np.ndarray,
         current: np.ndarray | None = None,
+        *,
         out: np.ndarray | None = None,
     ) -> np.ndarray:
         """Total generalized force f(q, v) on the cable, without inertia (N).
@@ -509,29 +510,22 @@ class AncfCableModel:
         """Mass matrix M(q) in the general banded form (23, N) of ``solve_banded`` (kg)."""
         return symmetric_to_general_banded(self.mass_matrix_banded(q))
 
-    def accelerations(
-        self,
-        q: np.ndarray,
-        v: np.ndarray,
-        external_force: np.ndarray | None = None,
-        current: np.ndarray | None = None,
-    ) -> np.ndarray:
-        """Accelerations q'' = M(q)^-1 (f(q, v) + f_ext) of an unconstrained cable.
+    def accelerations(self, q: np.ndarray, force: np.ndarray) -> np.ndarray:
+        """Accelerations q'' = M(q)^-1 f of an unconstrained cable (m/s^2, 1/s^2).
 
         Parameters
         ----------
-        q, v : ndarray, shape (N,)
-        external_force : ndarray, shape (N,), optional
-            Additional generalized force (N), e.g. from :meth:`point_force_vector`.
-        current : array_like, shape (3,), optional
+        q : ndarray, shape (N,)
+            Coordinates (m, -): M depends on them with normal-only added mass.
+        force : ndarray, shape (N,)
+            Generalized force f (N): :meth:`generalized_force` plus any external one, for
+            example from :meth:`point_force_vector`.
 
         Returns
         -------
         ndarray, shape (N,)
         """
-        force = self.generalized_force(q, v, current)
-        if external_force is not None:
-            force += external_force
+        force = np.asarray(force, dtype=float)
         if self._constant_mass_scalar is not None:
             return (self._constant_mass_scalar_inverse @ force.reshape(-1, 3)).ravel()
         factor = scipy.linalg.cholesky_banded(self.mass_matrix_banded(q), lower=True)

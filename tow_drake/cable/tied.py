@@ -48,6 +48,7 @@ Each end is one of:
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -160,6 +161,14 @@ def body_velocity_tangent(body, velocity, current, water) -> np.ndarray:
     return -body.drag_factor(water) * (
         speed * np.eye(3) + (np.outer(relative, relative) / speed if speed > 0.0 else 0.0)
     )
+
+
+EndBodies = Sequence[TowedBodyParams | TowPointMobility | None] | None
+"""One entry per end: a lumped body, a tow point's mobility (a step's), or nothing; None
+means the constructor's :attr:`TiedCable.end_bodies`."""
+
+AppliedForces = tuple[np.ndarray | None, np.ndarray | None]
+"""A force (N, world NED) applied to each end's body, or None."""
 
 
 @dataclass
@@ -288,10 +297,10 @@ class TiedCable:
         )
 
     # ------------------------------------------------------------------ mass
-    def _bodies(self, bodies) -> list:
+    def _bodies(self, bodies: EndBodies) -> Sequence:
         return self.end_bodies if bodies is None else bodies
 
-    def _add_mobile_masses(self, mass: np.ndarray, bodies) -> np.ndarray:
+    def _add_mobile_masses(self, mass: np.ndarray, bodies: Sequence) -> np.ndarray:
         """Add the tow points' 3x3 effective masses to the end nodes' blocks (in place)."""
         for end in range(2):
             if self.mobile_ends[end]:
@@ -299,7 +308,7 @@ class TiedCable:
                 mass[rows, cols] += bodies[end].mass.ravel()
         return mass
 
-    def mass_general(self, q: np.ndarray | None, bodies=None) -> np.ndarray:
+    def mass_general(self, q: np.ndarray | None, bodies: EndBodies = None) -> np.ndarray:
         """Mass matrix M(q) with lumped end bodies, (23, N) solve_banded layout (kg).
 
         ``bodies`` (one per end, default the constructor's) gives the tow points' masses
@@ -309,7 +318,7 @@ class TiedCable:
         mass[LOWER_BANDWIDTH] += self._lumped_masses
         return self._add_mobile_masses(mass, self._bodies(bodies))
 
-    def mass_at(self, q: np.ndarray, bodies=None) -> np.ndarray:
+    def mass_at(self, q: np.ndarray, bodies: EndBodies = None) -> np.ndarray:
         """M for the state ``q``: :attr:`rest_mass` (with the tow points' masses) when
         constant, else M(q) (kg)."""
         if not self.constant_mass:
@@ -383,8 +392,8 @@ class TiedCable:
         end: int,
         v: np.ndarray,
         current: np.ndarray,
-        applied,
-        bodies=None,
+        applied: np.ndarray | None,
+        bodies: EndBodies = None,
         q: np.ndarray | None = None,
     ) -> np.ndarray:
         """Wet weight + drag (+ applied force) on a lumped end body, or the force that
@@ -409,8 +418,8 @@ class TiedCable:
         q: np.ndarray,
         v: np.ndarray,
         current: np.ndarray,
-        applied=(None, None),
-        bodies=None,
+        applied: AppliedForces = (None, None),
+        bodies: EndBodies = None,
     ) -> np.ndarray:
         """Generalized force f(q, v) with lumped end-body loads, shape (N,) (N)."""
         force = self.model.generalized_force(q, v, current)
@@ -422,7 +431,7 @@ class TiedCable:
         return force
 
     def total_tangents(
-        self, q: np.ndarray, v: np.ndarray, current: np.ndarray, bodies=None
+        self, q: np.ndarray, v: np.ndarray, current: np.ndarray, bodies: EndBodies = None
     ) -> tuple[np.ndarray, np.ndarray]:
         """``K = -df/dq`` and ``C = -df/dv`` with the end bodies' drag, (23, N) banded.
 
@@ -459,8 +468,8 @@ class TiedCable:
         acceleration: np.ndarray,
         v: np.ndarray,
         current: np.ndarray,
-        applied,
-        bodies=None,
+        applied: AppliedForces,
+        bodies: EndBodies = None,
         q: np.ndarray | None = None,
     ) -> np.ndarray:
         """Forces on the attached bodies, shape (2, 3) (N), from ``M a``, ``f`` and ``a``.
@@ -481,7 +490,12 @@ class TiedCable:
         return end_forces
 
     def dynamics(
-        self, q: np.ndarray, v: np.ndarray, current: np.ndarray, applied, time: float
+        self,
+        q: np.ndarray,
+        v: np.ndarray,
+        current: np.ndarray,
+        applied: AppliedForces,
+        time: float,
     ) -> Dynamics:
         """Solve ``M a = f`` at (q, v) (pinned ends already imposed); the end reactions.
 

@@ -16,10 +16,12 @@ from tow_drake.control.nn_adaptive import (
     NnGains,
 )
 from tow_drake.control.pd import PdController, PdController_, PdGains
+from tow_drake.control.straight_run import AutopilotStraightRun, add_autopilot_straight_run
 from tow_drake.control.trim import ControllerTrim
 
 __all__ = [
     "AutopilotGains",
+    "AutopilotStraightRun",
     "ControllerTrim",
     "LqrController",
     "LqrController_",
@@ -34,6 +36,7 @@ __all__ = [
     "PdController_",
     "PdGains",
     "TowfishLqrGains",
+    "add_autopilot_straight_run",
     "design_towfish_lqr",
     "quadratic_cost",
 ]

@@ -537,22 +537,6 @@ def NnAdaptiveController_(T):
                 _models=other._models,
             )
 
-        @classmethod
-        def for_vehicle(
-            cls,
-            params: VehicleParams,
-            water: WaterParams | None = None,
-            gains: NnGains | None = None,
-            **kwargs,
-        ):
-            """A controller whose model is ``params`` in ``water`` with the thesis gains.
-
-            ``gains`` default to :meth:`NnGains.thesis_towing_vehicle` for a vehicle with
-            a propeller, else :meth:`NnGains.thesis_towfish`; ``kwargs`` (``speed``,
-            ``depth``, ``tow_force``) go to the constructor.
-            """
-            return cls(params, WaterParams() if water is None else water, gains, **kwargs)
-
         # ---- state layout ---------------------------------------------------------
         def state_layout(self) -> dict[str, slice]:
             """Slices of the continuous state by name."""

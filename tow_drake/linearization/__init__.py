@@ -12,48 +12,11 @@
   modes (:func:`modal_analysis`).
 """
 
-from tow_drake.linearization.assemble import (
-    LeafBlock,
-    PortEntry,
-    Signal,
-    drake_linearize,
-    flatten_diagram,
-    linearize_diagram,
-    linearize_leaf,
-)
-from tow_drake.linearization.model import LinearModel
-from tow_drake.linearization.modes import ModalAnalysis, Mode, modal_analysis
-from tow_drake.linearization.tow import (
-    BREAK_POINTS,
-    DEFAULT_INPUTS,
-    DEFAULT_OUTPUTS,
-    SHIP_MOTION_INPUTS,
-    SHIP_MOTION_RATES,
-    continuous_twin,
-    linearize_tow_system,
-    steady_tow_system,
-    tow_signals,
-)
+# Each submodule's ``__all__`` is the one list of its public names; the package re-exports them.
+from tow_drake.linearization import assemble, model, modes, tow
+from tow_drake.linearization.assemble import *  # noqa: F403
+from tow_drake.linearization.model import *  # noqa: F403
+from tow_drake.linearization.modes import *  # noqa: F403
+from tow_drake.linearization.tow import *  # noqa: F403
 
-__all__ = [
-    "BREAK_POINTS",
-    "DEFAULT_INPUTS",
-    "DEFAULT_OUTPUTS",
-    "SHIP_MOTION_INPUTS",
-    "SHIP_MOTION_RATES",
-    "LeafBlock",
-    "LinearModel",
-    "ModalAnalysis",
-    "Mode",
-    "PortEntry",
-    "Signal",
-    "continuous_twin",
-    "drake_linearize",
-    "flatten_diagram",
-    "linearize_diagram",
-    "linearize_leaf",
-    "linearize_tow_system",
-    "modal_analysis",
-    "steady_tow_system",
-    "tow_signals",
-]
+__all__ = [*assemble.__all__, *model.__all__, *modes.__all__, *tow.__all__]

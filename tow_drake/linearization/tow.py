@@ -271,8 +271,8 @@ def tow_signals(system, context) -> tuple[dict[str, Signal], dict[str, Signal]]:
         inputs["towfish_depth_command"] = Signal(
             "towfish_depth_command", (PortEntry(source, name, 0, "output"),), "m"
         )
-    tow_point = getattr(system, "ship_tow_point", None)
-    if tow_point is not None:
+    if system.ship is not None:
+        tow_point = system.ship.tow_point
         for index, (signal, unit) in enumerate(SHIP_MOTION_INPUTS):
             entry = PortEntry(tow_point, "wave_motion", index, "input")
             inputs[signal] = Signal(signal, (entry,), unit)

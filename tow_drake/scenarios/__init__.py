@@ -10,12 +10,13 @@ from tow_drake.scenarios.controllers import CONTROLLERS, register_controller
 from tow_drake.scenarios.run import TowRun, configure_integrator, simulate
 from tow_drake.scenarios.scenario import Scenario, Schedule
 from tow_drake.scenarios.statics import TowStatics, set_initial_state, solve_statics
-from tow_drake.scenarios.tow_system import TowSystem, build_tow_system
+from tow_drake.scenarios.tow_system import ShipParts, TowSystem, build_tow_system
 
 __all__ = [
     "CONTROLLERS",
     "Scenario",
     "Schedule",
+    "ShipParts",
     "TowRun",
     "TowStatics",
     "TowSystem",

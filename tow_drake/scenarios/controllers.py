@@ -54,9 +54,7 @@ def _pd(model: VehicleParams, scenario: "Scenario", role: str) -> LeafSystem:
 def _nn(model: VehicleParams, scenario: "Scenario", role: str) -> LeafSystem:
     gains = scenario.towing_nn_gains if role == "towing" else scenario.towfish_nn_gains
     depth = scenario.towing_depth if role == "towing" else 50.0
-    return NnAdaptiveController.for_vehicle(
-        model, scenario.water, gains, speed=scenario.tow_speed, depth=depth
-    )
+    return NnAdaptiveController(model, scenario.water, gains, speed=scenario.tow_speed, depth=depth)
 
 
 def lqr_design_scenario(model: VehicleParams, scenario: "Scenario") -> "Scenario":

@@ -53,11 +53,38 @@ from tow_drake.sea.ship_motion import (
     wave_motion_system,
 )
 from tow_drake.sea.ship_roll import ShipHeaveRollPitch
-from tow_drake.sea.waves import WaveField, WaveLoadSource
+from tow_drake.sea.waves import WaveField, WaveLoads, WaveLoadSource
 from tow_drake.signals import NUM_RIGID_STATES
 from tow_drake.sysid import StateSpaceModel
 from tow_drake.vehicles import MarineVehicle
 from tow_drake.vehicles.prescribed_track import PrescribedTrack
+
+
+@dataclass
+class ShipParts:
+    """A tow point on a hull's lever arm and the wave motion that moves it.
+
+    A ship (``towing_end: ship``), or the towing vehicle's identified stand-in in a sea,
+    which runs as a ship on the track.
+
+    Attributes
+    ----------
+    tow_point : ShipTowPoint
+        The tow point on the lever arm (:class:`~tow_drake.sea.ship_motion.ShipTowPoint`).
+    motion : LeafSystem
+        The system giving the hull's wave motion: the true heave-roll-pitch model, the
+        identified model's ``LinearSystem``, or a zero source in still water.
+    motion_model : StateSpaceModel or None
+        The identified discrete model (``wave_response: identified``, and the stand-in).
+    wave_source : WaveLoadSource or None
+        The sea's loads on the ship; None in still water and for the stand-in (driven by
+        the encountered elevation).
+    """
+
+    tow_point: ShipTowPoint
+    motion: LeafSystem
+    motion_model: StateSpaceModel | None = None
+    wave_source: WaveLoadSource | None = None
 
 
 @dataclass
@@ -66,15 +93,10 @@ class TowSystem:
 
     ``towing_vehicle`` and ``towing_controller`` are None on a prescribed track or a ship
     (then ``track`` is set); ``towfish``, ``towfish_controller`` and ``towfish_reference``
-    are None with a clump weight (then the cable's end B is the body). With a ship,
-    ``ship_tow_point`` is its :class:`~tow_drake.sea.ship_motion.ShipTowPoint`,
-    ``ship_motion`` the system giving its wave motion (the true heave-roll-pitch model, the
-    identified model's ``LinearSystem``, or a zero source in still water),
-    ``ship_motion_model`` the identified discrete model (``wave_response: identified``)
-    and ``wave_source`` the wave loads (None in still water). A towing vehicle in a sea:
-    ``towing_wave_loads`` its hull's wave loads (``wave_response: true``), or, for its
-    identified stand-in on ``track``, ``ship_tow_point``, ``ship_motion`` and
-    ``ship_motion_model`` as for a ship.
+    are None with a clump weight (then the cable's end B is the body). ``ship`` holds the
+    tow point and wave motion of a ship or of the towing vehicle's identified stand-in
+    (:class:`ShipParts`); ``towing_wave_loads`` is the simulated towing vehicle's hull
+    wave loads in a sea (``wave_response: true``).
     """
 
     scenario: Scenario
@@ -88,10 +110,7 @@ class TowSystem:
     towfish_controller: LeafSystem | None = None
     towfish_reference: TrajectorySource | None = None
     towing_guidance: LeafSystem | None = None
-    ship_tow_point: LeafSystem | None = None
-    ship_motion: LeafSystem | None = None
-    ship_motion_model: StateSpaceModel | None = None
-    wave_source: WaveLoadSource | None = None
+    ship: ShipParts | None = None
     towing_wave_loads: LeafSystem | None = None
 
 
@@ -178,14 +197,13 @@ def _add_towing_guidance(
 
 def _add_ship(
     builder: DiagramBuilder, scenario: Scenario, ship_state_port: OutputPort
-) -> tuple[dict, OutputPort]:
+) -> tuple[ShipParts, OutputPort]:
     """The ship's wave motion and its tow point, for ``towing_end: ship``.
 
     Still water (``sea`` None): zero wave motion. A sea: its wave loads on the ship at
     zero speed drive the true heave-roll-pitch model or the identified one (identified on
-    waves of seed ``sea.seed + 1``, run as a continuous system). Returns the TowSystem
-    parts (``ship_tow_point``, ``ship_motion``, ``ship_motion_model``, ``wave_source``)
-    and the wave-motion port (6: heave, roll, pitch and their rates).
+    waves of seed ``sea.seed + 1``, run as a continuous system). Returns the
+    :class:`ShipParts` and the wave-motion port (6: heave, roll, pitch and their rates).
     """
     s = scenario
     source = model = None
@@ -196,7 +214,7 @@ def _add_ship(
         motion_port = motion.get_output_port()
     else:
         field = WaveField.irregular(s.sea, s.water)
-        source = builder.AddNamedSystem("waves", WaveLoadSource(field, s.ship, s.water))
+        source = builder.AddNamedSystem("waves", WaveLoadSource(WaveLoads(field, s.ship, s.water)))
         if s.wave_response == "true":
             motion = builder.AddNamedSystem("ship_motion", ShipHeaveRollPitch(s.ship, s.water))
             motion_port = motion.GetOutputPort("state")
@@ -210,13 +228,7 @@ def _add_ship(
     tow_point = builder.AddNamedSystem("ship_tow_point", ShipTowPoint(s.ship_lever_arm))
     builder.Connect(ship_state_port, tow_point.GetInputPort("ship_state"))
     builder.Connect(motion_port, tow_point.GetInputPort("wave_motion"))
-    parts = {
-        "ship_tow_point": tow_point,
-        "ship_motion": motion,
-        "ship_motion_model": model,
-        "wave_source": source,
-    }
-    return parts, motion_port
+    return ShipParts(tow_point, motion, model, source), motion_port
 
 
 _VEHICLE_WAVE_RESPONSES: dict[str, StateSpaceModel] = {}
@@ -248,8 +260,8 @@ def _add_towing_vehicle_in_sea(
     Returns
     -------
     parts : dict
-        TowSystem parts (``towing_wave_loads``, or ``ship_tow_point``, ``ship_motion``
-        and ``ship_motion_model`` for the stand-in).
+        TowSystem parts: ``towing_wave_loads``, or ``ship`` (:class:`ShipParts`) for the
+        stand-in.
     elevation : OutputPort
         The wave elevation at the vehicle (1, m, positive up).
     tow_point : OutputPort or None
@@ -281,7 +293,7 @@ def _add_towing_vehicle_in_sea(
     tow_point = builder.AddNamedSystem("ship_tow_point", ShipTowPoint(s.towing_lever_arm))
     builder.Connect(track.GetOutputPort("vehicle_state"), tow_point.GetInputPort("ship_state"))
     builder.Connect(motion.get_output_port(), tow_point.GetInputPort("wave_motion"))
-    parts = {"ship_tow_point": tow_point, "ship_motion": motion, "ship_motion_model": model}
+    parts = {"ship": ShipParts(tow_point, motion, model)}
     return parts, elevation.GetOutputPort("elevation"), tow_point.GetOutputPort("kinematics")
 
 
@@ -359,19 +371,17 @@ def build_tow_system(scenario: Scenario, *, towfish_depth: float | None = None) 
             commands_port = guidance.GetOutputPort("reference")
         builder.Connect(commands_port, track.GetInputPort("reference"))
         if s.towing_end == "ship":
-            ship_parts, wave_motion_port = _add_ship(
-                builder, s, track.GetOutputPort("vehicle_state")
-            )
-            parts.update(ship_parts)
-            tow_point_port = parts["ship_tow_point"].GetOutputPort("kinematics")
-            if parts["wave_source"] is not None:
-                elevation_port = parts["wave_source"].GetOutputPort("elevation")
+            ship, wave_motion_port = _add_ship(builder, s, track.GetOutputPort("vehicle_state"))
+            parts.update(ship=ship)
+            tow_point_port = ship.tow_point.GetOutputPort("kinematics")
+            if ship.wave_source is not None:
+                elevation_port = ship.wave_source.GetOutputPort("elevation")
         elif s.towing_vehicle_stand_in:
             sea_parts, elevation_port, tow_point_port = _add_towing_vehicle_in_sea(
                 builder, s, track=track
             )
             parts.update(sea_parts)
-            wave_motion_port = parts["ship_motion"].get_output_port()
+            wave_motion_port = parts["ship"].motion.get_output_port()
         else:
             tow_point_port = track.GetOutputPort("tow_point_kinematics")
         builder.Connect(tow_point_port, cable.GetInputPort("end_a_kinematics"))

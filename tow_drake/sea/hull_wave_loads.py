@@ -96,6 +96,7 @@ from numpy.typing import ArrayLike
 from pydrake.systems.framework import BasicVector, DiagramBuilder, LeafSystem
 
 from tow_drake._validation import (
+    require_instance,
     require_non_negative,
     require_positive,
 )
@@ -166,14 +167,9 @@ class StripWaveLoads:
         *,
         added_mass_coefficient: float = 1.0,
     ) -> None:
-        if not isinstance(wave_field, WaveField):
-            raise ValueError(f"wave_field must be a WaveField, got {type(wave_field)}")
-        if not isinstance(vehicle, VehicleParams):
-            raise ValueError(f"vehicle must be VehicleParams, got {type(vehicle)}")
-        self.wave_field = wave_field
-        self.water = WaterParams() if water is None else water
-        if not isinstance(self.water, WaterParams):
-            raise ValueError(f"water must be WaterParams, got {type(self.water)}")
+        self.wave_field = require_instance("wave_field", wave_field, WaveField)
+        vehicle = require_instance("vehicle", vehicle, VehicleParams)
+        self.water = require_instance("water", water, WaterParams, default=True)
         self.density = require_positive("WaterParams.density", self.water.density, "kg/m^3")
         self.added_mass_coefficient = require_non_negative(
             "added_mass_coefficient", added_mass_coefficient, "(-)"
@@ -309,14 +305,8 @@ class StripWaveLoads:
     def wrench(self, time: float, state: ArrayLike, *, method: str = "auto") -> np.ndarray:
         """[X, Y, Z, K, M, N] (N, N m): body axes, about the body origin.
 
-        Parameters
-        ----------
-        time : float
-            t (s).
-        state : array_like, shape (12,)
-            [eta, nu] of the vehicle (m, rad, m/s, rad/s); nu is not used.
-        method : {"auto", "series", "direct"}
-            See :meth:`sums`.
+        ``time``, ``state`` and ``method`` are those of :meth:`sums` (of the state, only
+        the pose eta is used).
 
         Returns
         -------
@@ -368,27 +358,14 @@ class HullWaveLoads(LeafSystem):
 
     Parameters
     ----------
-    wave_field : WaveField
-    vehicle : VehicleParams
-        The vehicle the loads act on (its hull's strips).
-    water : WaterParams, optional
-        Default sea water.
-    added_mass_coefficient : float
-        C_a in [0, inf) (default 1), see :class:`StripWaveLoads`.
+    loads : StripWaveLoads
+        The strip loads of a wave field on the vehicle's hull, for example
+        ``StripWaveLoads(wave_field, vehicle_params, water)``.
     """
 
-    def __init__(
-        self,
-        wave_field: WaveField,
-        vehicle: VehicleParams,
-        water: WaterParams | None = None,
-        *,
-        added_mass_coefficient: float = 1.0,
-    ) -> None:
+    def __init__(self, loads: StripWaveLoads) -> None:
         super().__init__()
-        self.loads = StripWaveLoads(
-            wave_field, vehicle, water, added_mass_coefficient=added_mass_coefficient
-        )
+        self.loads = require_instance("loads", loads, StripWaveLoads)
         self._state_input = self.DeclareVectorInputPort("vehicle_state", NUM_RIGID_STATES)
         prerequisites = {
             self.time_ticket(),
@@ -490,10 +467,12 @@ def add_hull_wave_loads(
     loads = builder.AddNamedSystem(
         f"{vehicle_system.get_name()}_wave_loads",
         HullWaveLoads(
-            wave_field,
-            vehicle_system.params,
-            water,
-            added_mass_coefficient=added_mass_coefficient,
+            StripWaveLoads(
+                wave_field,
+                vehicle_system.params,
+                water,
+                added_mass_coefficient=added_mass_coefficient,
+            )
         ),
     )
     builder.Connect(vehicle_system.GetOutputPort("state"), loads.GetInputPort("vehicle_state"))

@@ -17,9 +17,8 @@ from typing import NamedTuple
 
 from pydrake.systems.framework import DiagramBuilder
 
-from tow_drake.params import WaterParams
-from tow_drake.sea.ship_roll import ROLL_VARIANTS, ShipHeaveRollPitch, ShipParams, ShipRoll
-from tow_drake.sea.waves import WaveField, WaveLoadSource
+from tow_drake.sea.ship_roll import ROLL_VARIANTS, ShipHeaveRollPitch, ShipRoll
+from tow_drake.sea.waves import WaveField, WaveLoads, WaveLoadSource
 from tow_drake.sysid.records import Record, sample_record
 
 __all__ = [
@@ -56,25 +55,18 @@ class HeaveRollPitchInWaves(NamedTuple):
 
 
 def add_roll_in_waves(
-    builder,
-    wave_field: WaveField,
-    ship: ShipParams | None = None,
-    *,
-    variants: tuple[str, ...] = ("linear",),
-    water: WaterParams | None = None,
+    builder, wave_loads: WaveLoads, *, variants: tuple[str, ...] = ("linear",)
 ) -> RollInWaves:
     """Add WaveLoadSource --roll_moment--> ShipRoll (one per variant) to ``builder``.
 
     Parameters
     ----------
     builder : pydrake.systems.framework.DiagramBuilder
-    wave_field : WaveField
-    ship : ShipParams, optional
-        Default: the thesis LNG carrier (for the loads and the roll models).
+    wave_loads : WaveLoads
+        The wave field's loads on the ship, ``WaveLoads(wave_field, ship, water)``; the
+        roll models are of the same ship in the same water.
     variants : tuple of str
         Roll model variants, each of ``"linear"``, ``"nonlinear"``; default linear only.
-    water : WaterParams, optional
-        Default sea water.
 
     Returns
     -------
@@ -84,10 +76,10 @@ def add_roll_in_waves(
     unknown = [v for v in variants if v not in ROLL_VARIANTS]
     if unknown or not variants:
         raise ValueError(f"variants must be a non-empty tuple of {ROLL_VARIANTS}, got {variants!r}")
-    source = builder.AddSystem(WaveLoadSource(wave_field, ship, water))
+    source = builder.AddSystem(WaveLoadSource(wave_loads))
     rolls = {}
     for variant in variants:
-        roll = builder.AddSystem(ShipRoll(ship, variant, water))
+        roll = builder.AddSystem(ShipRoll(wave_loads.ship, variant, wave_loads.water))
         builder.Connect(source.GetOutputPort("roll_moment"), roll.GetInputPort("roll_moment"))
         rolls[variant] = roll
     return RollInWaves(source, rolls)
@@ -105,7 +97,7 @@ def sample_roll_record(
     from ``rng`` (a ``numpy.random.Generator``).
     """
     builder = DiagramBuilder()
-    source, rolls = add_roll_in_waves(builder, wave_field, variants=(variant,))
+    source, rolls = add_roll_in_waves(builder, WaveLoads(wave_field), variants=(variant,))
     return sample_record(
         name,
         builder,
@@ -118,15 +110,13 @@ def sample_roll_record(
     )
 
 
-def add_heave_roll_pitch_in_waves(
-    builder,
-    wave_field: WaveField,
-    ship: ShipParams | None = None,
-    *,
-    water: WaterParams | None = None,
-) -> HeaveRollPitchInWaves:
-    """Add WaveLoadSource --wave_loads--> ShipHeaveRollPitch to ``builder``."""
-    source = builder.AddSystem(WaveLoadSource(wave_field, ship, water))
-    model = builder.AddSystem(ShipHeaveRollPitch(ship, water))
+def add_heave_roll_pitch_in_waves(builder, wave_loads: WaveLoads) -> HeaveRollPitchInWaves:
+    """Add WaveLoadSource --wave_loads--> ShipHeaveRollPitch to ``builder``.
+
+    ``wave_loads`` (``WaveLoads(wave_field, ship, water)``) drive a heave-roll-pitch model
+    of the same ship in the same water.
+    """
+    source = builder.AddSystem(WaveLoadSource(wave_loads))
+    model = builder.AddSystem(ShipHeaveRollPitch(wave_loads.ship, wave_loads.water))
     builder.Connect(source.GetOutputPort("wave_loads"), model.GetInputPort("wave_loads"))
     return HeaveRollPitchInWaves(source, model)

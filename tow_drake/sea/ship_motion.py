@@ -64,7 +64,7 @@ from tow_drake.sea.ship_in_waves import (
     add_heave_roll_pitch_in_waves,
 )
 from tow_drake.sea.ship_roll import ShipParams, ship_and_water
-from tow_drake.sea.waves import IrregularSeaParams, WaveField
+from tow_drake.sea.waves import IrregularSeaParams, WaveField, WaveLoads
 from tow_drake.signals import NUM_RIGID_STATES, VehicleState
 from tow_drake.vehicles.kinematics import rotation_into
 
@@ -308,7 +308,7 @@ def sample_ship_motion_record(
     from pydrake.systems.framework import DiagramBuilder
 
     builder = DiagramBuilder()
-    source, model = add_heave_roll_pitch_in_waves(builder, wave_field, ship, water=water)
+    source, model = add_heave_roll_pitch_in_waves(builder, WaveLoads(wave_field, ship, water))
     return sysid.sample_record(
         name,
         builder,

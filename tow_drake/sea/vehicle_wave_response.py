@@ -172,57 +172,31 @@ def sample_vehicle_wave_record(
         u (N, 1) elevation (m); y (N, 3) heave (m), roll, pitch (rad); times from 0 (s).
     """
     from pydrake.systems.analysis import ResetIntegratorFromFlags, Simulator
-    from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput
+    from pydrake.systems.primitives import LogVectorOutput
 
-    from tow_drake.control import PdAutopilot
-    from tow_drake.control.trim import ControllerTrim
-    from tow_drake.vehicles import MarineVehicle, trim_straight_run
+    from tow_drake.control.straight_run import add_autopilot_straight_run
+    from tow_drake.vehicles import MarineVehicle
 
     if not isinstance(sea, IrregularSeaParams):
         raise ValueError(f"sea must be IrregularSeaParams, got {type(sea)}")
-    speed = require_positive("speed", speed, "m/s")
-    depth = require_positive("depth", depth, "m")
     duration = require_positive("duration", duration, "s")
     warmup = require_non_negative("warmup", warmup, "s")
     noise_fraction = require_non_negative("noise_fraction", noise_fraction, "(-)")
     vehicle = VehicleParams.towing_vehicle() if vehicle is None else vehicle
     water = WaterParams() if water is None else water
-    force = None if tow_force is None else require_vector("tow_force", tow_force, 3, "N")
     rng = np.random.default_rng(sea.seed) if rng is None else rng
 
     builder = DiagramBuilder()
     plant = builder.AddNamedSystem("vehicle", MarineVehicle(vehicle, water, wave_wrench_input=True))
-    wave_field = WaveField.irregular(sea, water)
-    loads = add_hull_wave_loads(builder, plant, wave_field, water)
-    pilot = builder.AddNamedSystem("autopilot", PdAutopilot.for_vehicle(plant, gains))
-    trim = trim_straight_run(MarineVehicle(vehicle, water), speed, depth, tow_force=force)
-    surge = float(trim.nu[0])  # the autopilot holds the body surge u = U cos(theta_trim)
-    reference = builder.AddNamedSystem(
-        "reference", ConstantVectorSource(np.array([depth, 0.0, surge]))
-    )
-    builder.Connect(plant.GetOutputPort("state"), pilot.GetInputPort("vehicle_state"))
-    builder.Connect(reference.get_output_port(), pilot.GetInputPort("reference"))
-    builder.Connect(pilot.GetOutputPort("actuator_command"), plant.GetInputPort("actuator_command"))
-    if force is not None:
-        pull = builder.AddNamedSystem("tow_force", ConstantVectorSource(force))
-        builder.Connect(pull.get_output_port(), plant.GetInputPort("tow_force"))
+    loads = add_hull_wave_loads(builder, plant, WaveField.irregular(sea, water), water)
+    run = add_autopilot_straight_run(builder, plant, speed, depth, gains=gains, tow_force=tow_force)
     elevation_log = LogVectorOutput(loads.GetOutputPort("elevation"), builder, sample_period)
     state_log = LogVectorOutput(plant.GetOutputPort("state"), builder, sample_period)
     diagram = builder.Build()
 
     simulator = Simulator(diagram)
     context = simulator.get_mutable_context()
-    plant.set_state(plant.GetMyMutableContextFromRoot(context), trim.eta, trim.nu, trim.command)
-    pilot.set_trim(
-        pilot.GetMyMutableContextFromRoot(context),
-        ControllerTrim(
-            pitch=trim.pitch,
-            fin=trim.stern_plane,
-            surge=surge,
-            thrust=trim.thrust,
-            speed_command=surge,
-        ),
-    )
+    run.set_initial_state(context)
     ResetIntegratorFromFlags(simulator, integrator, sample_period)
     simulator.get_mutable_integrator().set_target_accuracy(accuracy)
     simulator.AdvanceTo(warmup + duration)
@@ -230,7 +204,7 @@ def sample_vehicle_wave_record(
     times = elevation.sample_times()
     keep = times >= warmup - 1e-9
     states = VehicleState(state_log.FindLog(context).data()[:, keep])
-    outputs = np.column_stack([states.z - depth, states.phi, states.theta - trim.pitch])
+    outputs = np.column_stack([states.z - depth, states.phi, states.theta - run.trim.pitch])
     return make_record(
         name, times[keep] - times[keep][0], elevation.data()[0, keep], outputs, rng, noise_fraction
     )

@@ -80,6 +80,7 @@ from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
 from tow_drake._validation import (
     require_finite,
     require_in_range,
+    require_instance,
     require_non_negative,
     require_positive,
 )
@@ -685,19 +686,14 @@ class WaveLoadSource(LeafSystem):
 
     Parameters
     ----------
-    wave_field : WaveField
-    ship : ShipParams, optional
-    water : WaterParams, optional
+    wave_loads : WaveLoads
+        The loads of a wave field on a ship, for example
+        ``WaveLoads(wave_field, ship, water)``.
     """
 
-    def __init__(
-        self,
-        wave_field: WaveField,
-        ship: ShipParams | None = None,
-        water: WaterParams | None = None,
-    ) -> None:
+    def __init__(self, wave_loads: WaveLoads) -> None:
         super().__init__()
-        self.wave_loads = WaveLoads(wave_field, ship, water)
+        self.wave_loads = require_instance("wave_loads", wave_loads, WaveLoads)
         self._values_cache = self.DeclareCacheEntry(
             "wave loads and elevation at the context's time",
             ValueProducer(
