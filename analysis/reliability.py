@@ -30,11 +30,11 @@ from pathlib import Path
 import pandas as pd
 
 from tow_drake.io.arguments import positive_float, positive_int
+from tow_drake.io.results import write_text_atomically
 from tow_drake.sweeps import (
     STATUS_OK,
     RandomField,
     SweepSpec,
-    _atomic_write,
     run_sweep,
 )
 
@@ -277,8 +277,8 @@ def main(argv: list[str] | None = None) -> dict:
     cluster = args.scheduler or f"a local cluster of {args.workers} workers"
     summary = report(table, spec, wall, cluster, table.attrs.get("cases_run"))
     text = json.dumps(summary, indent=2, allow_nan=False, default=_json_default)
-    _atomic_write(args.output_dir / "summary.json", text + "\n")
-    _atomic_write(args.output_dir / "reliability.md", markdown(summary))
+    write_text_atomically(args.output_dir / "summary.json", text + "\n")
+    write_text_atomically(args.output_dir / "reliability.md", markdown(summary))
     sys.stdout.write(markdown(summary))
     sys.stdout.write(f"results in {args.output_dir}/\n")
     return json.loads(text)

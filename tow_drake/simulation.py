@@ -10,7 +10,7 @@ it happened, so that no result is written from a blown-up run.
 import shutil
 import sys
 import time
-from typing import TextIO
+from typing import Literal, TextIO
 
 import numpy as np
 from pydrake.systems.analysis import Simulator
@@ -88,7 +88,7 @@ def run_with_progress(
     label: str = "simulation",
     report_every: float = 0.1,
     state_bound: float = 1e9,
-    stream: TextIO | None = sys.stderr,
+    stream: TextIO | Literal["stderr"] | None = "stderr",
     bar: bool | None = None,
 ) -> float:
     """Advance ``simulator`` to ``duration`` (s), reporting progress.
@@ -107,8 +107,9 @@ def run_with_progress(
     state_bound : float
         Any continuous or discrete state entry larger than this in magnitude counts as
         divergence.
-    stream : file-like or None
-        Where progress goes (None: silent).
+    stream : file-like, "stderr" or None
+        Where progress goes: the standard error of the moment of the call (default), a
+        stream, or nowhere (None).
     bar : bool or None
         Report with a ``tqdm`` progress bar (simulated seconds done, wall time, time
         left) instead of lines. None (default): a bar when ``stream`` is a terminal,
@@ -131,6 +132,8 @@ def run_with_progress(
     start = context.get_time()
     if not np.isfinite(duration) or duration <= start:
         raise ValueError(f"duration must be a finite time after {start} s, got {duration!r}")
+    if stream == "stderr":
+        stream = sys.stderr
     if stream is not None and bar is None:
         isatty = getattr(stream, "isatty", None)
         bar = bool(isatty is not None and isatty())

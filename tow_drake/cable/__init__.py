@@ -6,6 +6,7 @@ Modules, from the element up:
 - :mod:`~tow_drake.cable.kernels`: compiled element kernels (the force physics);
 - :mod:`~tow_drake.cable.banded`: banded matrices (storage, products, LU factors);
 - :mod:`~tow_drake.cable.model`: :class:`AncfCableModel`, the discretised cable;
+- :mod:`~tow_drake.cable.start_shapes`: the shapes the static solve starts from;
 - :mod:`~tow_drake.cable.statics`: :func:`solve_static`, static equilibrium;
 - :mod:`~tow_drake.cable.tied`: the equations of motion with the ends tied;
 - :mod:`~tow_drake.cable.stepper`: the generalized-alpha implicit step (Drake-free);

@@ -5,17 +5,18 @@ without an exception the scratch folder replaces the target in one rename, other
 is removed and the target keeps its previous content. A run that fails half-way therefore
 never leaves half its plots next to an old animation. :func:`write_results` writes a run's
 files and its ``summary.json`` that way; :func:`write_table_results` a Markdown report and
-its summary.
+its summary; :func:`write_text_atomically` one text file.
 """
 
 import contextlib
 import json
+import os
 import shutil
 import sys
 import tempfile
 from collections.abc import Callable, Iterator
 from pathlib import Path
-from typing import Any, TextIO
+from typing import Any, Literal, TextIO
 
 
 @contextlib.contextmanager
@@ -55,6 +56,24 @@ def atomic_output_dir(target: str | Path) -> Iterator[Path]:
         shutil.rmtree(old, ignore_errors=True)
 
 
+def write_text_atomically(path: str | Path, text: str) -> None:
+    """Write ``text`` to the file ``path`` whole or not at all.
+
+    The text goes to a temporary file beside ``path`` that is renamed over it, so that a
+    reader sees the old file or the new one, never half of it.
+    """
+    path = Path(path)
+    handle, temporary = tempfile.mkstemp(prefix=f".{path.name}-", dir=path.parent)
+    try:
+        with os.fdopen(handle, "w", encoding="utf-8") as stream:
+            stream.write(text)
+        os.chmod(temporary, 0o644)
+        os.replace(temporary, path)
+    except BaseException:
+        Path(temporary).unlink(missing_ok=True)
+        raise
+
+
 def format_summary(summary: dict[str, Any], indent: str = "") -> str:
     """The summary as indented ``key: value`` lines, for a terminal."""
     lines = []
@@ -74,7 +93,7 @@ def write_results(
     writers: dict[str, Callable[[Path], object] | None],
     summary: dict[str, Any],
     *,
-    stream: TextIO | None = sys.stdout,
+    stream: TextIO | Literal["stdout"] | None = "stdout",
 ) -> Path:
     """Write a run's files and its ``summary.json`` into ``output_dir``, whole or not at all.
 
@@ -91,8 +110,9 @@ def write_results(
     summary : dict
         Key figures (JSON-serialisable), written as ``summary.json`` and printed to
         ``stream`` as indented lines.
-    stream : file-like or None
-        Where the summary and the folder's name are printed.
+    stream : file-like, "stdout" or None
+        Where the summary and the folder's name are printed: the standard output of the
+        moment of the call (default), a stream, or nowhere.
 
     Returns
     -------
@@ -106,6 +126,8 @@ def write_results(
             if writer is not None:
                 writer(scratch / name)
         (scratch / "summary.json").write_text(text + "\n", encoding="utf-8")
+    if stream == "stdout":
+        stream = sys.stdout
     if stream is not None:
         stream.write(format_summary(summary))
         stream.write(f"results in {output_dir}/\n")

@@ -2,7 +2,7 @@
 
 :func:`modal_analysis` takes a :class:`~tow_drake.linearization.model.LinearModel` (of the
 towed system, of a cable alone, or any model whose state names follow
-:func:`~tow_drake.linearization.assemble.leaf_state_names`) and returns one
+:func:`~tow_drake.linearization.leaves.leaf_state_names`) and returns one
 :class:`Mode` per real eigenvalue or complex-conjugate pair.
 
 Naming
