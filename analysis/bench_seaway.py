@@ -42,7 +42,7 @@ from tow_drake.simulation import run_with_progress
 SCENARIO = Path(__file__).resolve().parent.parent / "scenarios" / "seaway_ship.yaml"
 PROFILE_DURATION = 120.0  # s
 PARTS = {  # the part of the Diagram -> cProfile file-name fragments (first match wins)
-    "wave loads (WaveLoadSource)": ("sea/waves.py",),
+    "wave loads (WaveLoadSource)": ("sea/ship_wave_loads.py", "sea/waves.py"),
     "ship heave-roll-pitch (ShipHeaveRollPitch)": ("sea/ship_roll.py",),
     "ship tow point (ShipTowPoint)": ("sea/ship_motion.py",),
     "track (PrescribedTrack)": ("vehicles/prescribed_track.py",),

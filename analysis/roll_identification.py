@@ -1,9 +1,10 @@
 """Identify the LNG carrier's wave-to-roll LTI model from simulated records (thesis 2).
 
 Simulates the linear roll model (:class:`tow_drake.sea.ship_roll.ShipRoll`) with Drake under
-the thesis's regular wave and under a JONSWAP sea (:class:`tow_drake.sea.waves.WaveLoadSource`),
-samples the roll moment and roll angle every 0.5 s, adds seeded white measurement noise
-(2 % of the roll standard deviation), identifies models of order 2-12 by
+the thesis's regular wave and under a JONSWAP sea
+(:class:`tow_drake.sea.ship_wave_loads.WaveLoadSource`), samples the roll moment and roll angle
+every 0.5 s, adds seeded white measurement noise (2 % of the roll standard deviation),
+identifies models of order 2-12 by
 :func:`tow_drake.sysid.n4sid` and :func:`tow_drake.sysid.ssest` on the first half of each
 record and judges them on the second half, as the thesis's Tables 10-11. It also writes the
 persistency-of-excitation analysis of the regular wave, the hold (ZOH / FOH) check, and a
@@ -45,7 +46,8 @@ from tow_drake.sea.ship_in_waves import (
     sample_roll_record,
 )
 from tow_drake.sea.ship_roll import linear_state_space, roll_coefficients, roll_frequency_response
-from tow_drake.sea.waves import IrregularSeaParams, RegularWaveParams, WaveField, WaveLoads
+from tow_drake.sea.ship_wave_loads import WaveLoads
+from tow_drake.sea.waves import IrregularSeaParams, RegularWaveParams, WaveField
 from tow_drake.sysid import Record
 from tow_drake.viz import sysid_plots
 from tow_drake.viz.plots import save_figure

@@ -36,14 +36,9 @@ from tow_drake import sysid
 from tow_drake.io.results import atomic_output_dir
 from tow_drake.sea.ship_in_waves import SAMPLE_PERIOD, sample_roll_record
 from tow_drake.sea.ship_roll import ShipParams, ShipRoll, roll_coefficients
+from tow_drake.sea.ship_wave_loads import WaveLoads, WaveLoadSource
 from tow_drake.sea.tow_point import TowPoint, hold_reconstruction_filter
-from tow_drake.sea.waves import (
-    IrregularSeaParams,
-    JonswapParams,
-    WaveField,
-    WaveLoads,
-    WaveLoadSource,
-)
+from tow_drake.sea.waves import IrregularSeaParams, JonswapParams, WaveField
 from tow_drake.viz.animation import MeshcatRecorder
 from tow_drake.viz.plots import save_figure
 

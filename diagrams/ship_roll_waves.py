@@ -36,7 +36,8 @@ from pydrake.systems.primitives import LogVectorOutput
 from tow_drake.io.results import write_results
 from tow_drake.sea.ship_in_waves import add_roll_in_waves
 from tow_drake.sea.ship_roll import ShipParams, roll_coefficients, roll_frequency_response
-from tow_drake.sea.waves import IrregularSeaParams, RegularWaveParams, WaveField, WaveLoads
+from tow_drake.sea.ship_wave_loads import WaveLoads
+from tow_drake.sea.waves import IrregularSeaParams, RegularWaveParams, WaveField
 from tow_drake.simulation import run_with_progress
 from tow_drake.viz.animation import MeshcatRecorder
 

@@ -24,6 +24,7 @@ from scipy.integrate import quad
 from tow_drake.linearization import linearize_tow_system, steady_tow_system
 from tow_drake.sea import ShipHeaveRollPitch, ShipParams, TowPoint
 from tow_drake.sea.ship_roll import roll_coefficients
+from tow_drake.sea.ship_wave_loads import WaveLoads, WaveLoadSource
 from tow_drake.sea.spectra import (
     energetic_band,
     estimate_spectrum,
@@ -40,8 +41,6 @@ from tow_drake.sea.waves import (
     IrregularSeaParams,
     JonswapParams,
     WaveField,
-    WaveLoads,
-    WaveLoadSource,
     deep_water_wavenumber,
     jonswap_spectrum,
 )

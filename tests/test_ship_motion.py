@@ -39,7 +39,8 @@ from tow_drake.sea.ship_roll import (
     heave_roll_pitch_coefficients,
     heave_roll_pitch_state_space,
 )
-from tow_drake.sea.waves import IrregularSeaParams, JonswapParams, WaveLoadSource
+from tow_drake.sea.ship_wave_loads import WaveLoadSource
+from tow_drake.sea.waves import IrregularSeaParams, JonswapParams
 from tow_drake.vehicles import MarineVehicle
 from tow_drake.vehicles.prescribed_track import PrescribedTrack, TrackParams
 

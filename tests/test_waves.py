@@ -16,6 +16,7 @@ from tow_drake.sea.ship_roll import (
     linear_state_space,
     roll_coefficients,
 )
+from tow_drake.sea.ship_wave_loads import WaveLoads
 from tow_drake.sea.waves import (
     FREQUENCY_SPACINGS,
     IrregularSeaParams,
@@ -23,7 +24,6 @@ from tow_drake.sea.waves import (
     RegularWaveParams,
     WaveElevationSource,
     WaveField,
-    WaveLoads,
     deep_water_frequency,
     deep_water_wavenumber,
     jonswap_spectrum,

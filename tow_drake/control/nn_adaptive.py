@@ -86,23 +86,7 @@ Drake):
 The signs make the Lyapunov function e^T P e + W~^T W~ / Gamma_W + tr(V~^T V~) / Gamma_V
 decrease outside a compact set for the error dynamics above (Calise & Rysdyk 1998).
 
-Model (f_hat, g_hat). Built once, at construction, from the NOMINAL ``VehicleParams`` and
-``WaterParams`` the controller is given (never the plant system): a ``MarineVehicle`` of
-the nominal parameters is trimmed (a vehicle with a propeller: ``trim_straight_run`` at
-the design speed U and depth; a towfish: level at U with its fins at zero, and an optional
-steady tow force) and its q' and r' are differentiated there by AutoDiff
-(:mod:`tow_drake.vehicles.dynamics`). What is kept:
-
-    f_hat_pitch = c_q + d q'/d(u, w, q, theta) . (u - u_0, w - w_0, q, theta - theta_0)
-    f_hat_yaw   = c_r + d r'/d(v, r, phi, p) . (v, r, phi, p)
-    g_hat       = (d x''/d delta) max(u, u_0/4)^2 / u_0^2         (fin lift grows with u^2)
-
-with c chosen so that the inverse returns the trim deflection at the design point. What
-is neglected: the nonlinear (quadratic crossflow) damping, the speed dependence of f,
-the cross-coupling of the channels (other than through the states kept), the Euler-rate
-coupling, the actuator lag (hedged only where it saturates), the change of buoyancy near
-the surface and any tow force other than the design one. All of these are the network's
-Delta. The model is a pure function of the vehicle state, float or AutoDiffXd.
+Model (f_hat, g_hat): the nominal vehicle linearised, :mod:`~tow_drake.control.nn_models`.
 
 Surge (vehicle with a propeller):
 T = T_0 (u_d / u_0)|u_d / u_0| + k_u (u_d - u) + k_ui ∫ (u_d - u) dt, T_0 the trim thrust and
@@ -137,7 +121,7 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from pydrake.autodiffutils import AutoDiffXd, ExtractGradient, ExtractValue, InitializeAutoDiff
+from pydrake.autodiffutils import AutoDiffXd
 from pydrake.common.containers import namedview
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import BasicVector_, LeafSystem_, ValueProducer
@@ -146,6 +130,7 @@ from scipy.linalg import solve_continuous_lyapunov
 
 from tow_drake._validation import non_negative, positive, require_instance, require_positive
 from tow_drake.control.gains import DepthAndSpeedGains, gains_for_vehicle
+from tow_drake.control.nn_models import design_models
 from tow_drake.control.trim import ControllerTrim
 from tow_drake.params import VehicleParams, WaterParams
 from tow_drake.ports import declare_state_and_reference_inputs
@@ -153,12 +138,10 @@ from tow_drake.signals import AutopilotReference, VehicleState
 
 __all__ = [
     "ACTIVATION_POTENTIALS",
-    "ChannelModel",
     "NnAdaptation",
     "NnAdaptiveController",
     "NnAdaptiveController_",
     "NnGains",
-    "design_models",
 ]
 
 ACTIVATION_POTENTIALS = (1.0, 2.0, 4.0, 8.0, 16.0, 32.0)
@@ -255,132 +238,6 @@ class NnGains(DepthAndSpeedGains):
         same in r'); the reference models are 0.8 (pitch) and 0.3 rad/s (heading).
         """
         return dataclasses.replace(cls(heading_frequency=0.3), **changes)
-
-
-@dataclass(frozen=True, eq=False)
-class ChannelModel:
-    """The affine model x'' = f_hat(state) + g_hat(u) delta of one channel.
-
-    f_hat = constant + gradient . (state[indices] - design[indices]);
-    g_hat = control * max(u, u_0/4)^2 / u_0^2.
-
-    Attributes
-    ----------
-    name : str
-        "pitch" or "yaw".
-    indices : tuple of int
-        Indices into the 12-vector ``VehicleState`` of the states kept.
-    design : ndarray, shape (12,)
-        The design point's vehicle state (m, rad, m/s, rad/s).
-    gradient : ndarray
-        d x'' / d state[indices] (SI).
-    constant : float
-        c (rad/s^2): x'' at the design point with the fin at zero.
-    control : float
-        d x'' / d delta at the design speed (rad/s^2 per rad).
-    trim_deflection : float
-        -c / control: the fin the inverse gives at the design point (rad); the trim
-        deflection of a vehicle with a propeller.
-    speed : float
-        u_0, the design surge velocity U cos(theta_0) (m/s).
-    """
-
-    name: str
-    indices: tuple[int, ...]
-    design: np.ndarray
-    gradient: np.ndarray
-    constant: float
-    control: float
-    trim_deflection: float
-    speed: float
-
-    def f_hat(self, state) -> object:
-        """f_hat (rad/s^2) for a 12-vector vehicle state (float or AutoDiffXd)."""
-        value = self.constant
-        for index, slope in zip(self.indices, self.gradient, strict=True):
-            value = value + slope * (state[index] - self.design[index])
-        return value
-
-    def g_hat(self, state) -> object:
-        """g_hat (rad/s^2 per rad) for a 12-vector vehicle state (float or AutoDiffXd)."""
-        u = state[6]
-        floor = 0.25 * self.speed
-        squared = u * u if u > floor else floor * floor + 0.0 * u
-        return self.control * squared / (self.speed * self.speed)
-
-
-_PITCH_KEEP = (6, 8, 10, 4)  # u, w, q, theta
-_YAW_KEEP = (7, 11, 3, 9)  # v, r, phi, p
-
-
-def design_models(
-    params: VehicleParams,
-    water: WaterParams,
-    speed: float,
-    depth: float,
-    tow_force=None,
-) -> tuple[ChannelModel, ChannelModel, float]:
-    """The pitch and yaw models of the nominal vehicle, and its trim thrust (N).
-
-    Parameters
-    ----------
-    params, water : VehicleParams, WaterParams
-        The nominal vehicle and water (not the plant's, necessarily).
-    speed : float
-        Design speed U (m/s).
-    depth : float
-        Design depth (m): where a vehicle with a propeller is trimmed.
-    tow_force : array_like, shape (3,), optional
-        A steady tow force at the tow point (world NED, N) included in the model.
-
-    Returns
-    -------
-    pitch, yaw : ChannelModel
-    thrust : float
-        Trim thrust at U (N); 0 without a propeller.
-    """
-    from tow_drake.vehicles import MarineVehicle, trim_straight_run  # construction only
-
-    vehicle = MarineVehicle(params, water)
-    if vehicle.has_propeller:
-        trim = trim_straight_run(vehicle, speed, depth)
-        eta, nu, actuators = trim.eta, trim.nu, trim.command
-        thrust = trim.thrust
-    else:
-        eta = np.array([0.0, 0.0, depth, 0.0, 0.0, 0.0])
-        nu = np.array([speed, 0.0, 0.0, 0.0, 0.0, 0.0])
-        actuators = np.zeros(vehicle.num_actuators)
-        thrust = 0.0
-    x0 = np.concatenate([eta, nu, actuators])
-    force = np.zeros(3) if tow_force is None else np.asarray(tow_force, dtype=float)
-    x_ad = InitializeAutoDiff(x0).ravel()
-    derivative = vehicle.state_derivative(
-        x_ad, np.zeros(vehicle.num_actuators), force, np.asarray(water.current, dtype=float)
-    )
-    values = ExtractValue(derivative).ravel()
-    jacobian = ExtractGradient(derivative)
-    offset = 12 + (1 if vehicle.has_propeller else 0)  # rudder, then stern plane / elevator
-    design = x0[:12].copy()
-    models = []
-    for name, row, keep, fin in (
-        ("pitch", 10, _PITCH_KEEP, offset + 1),
-        ("yaw", 11, _YAW_KEEP, offset),
-    ):
-        control = float(jacobian[row, fin])
-        constant = float(values[row]) - control * float(x0[fin])
-        models.append(
-            ChannelModel(
-                name=name,
-                indices=keep,
-                design=design,
-                gradient=np.array([jacobian[row, i] for i in keep]),
-                constant=constant,
-                control=control,
-                trim_deflection=-constant / control,
-                speed=float(nu[0]),
-            )
-        )
-    return models[0], models[1], float(thrust)
 
 
 def lyapunov_vector(proportional: float, derivative: float) -> np.ndarray:

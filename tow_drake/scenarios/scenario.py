@@ -184,7 +184,7 @@ class Scenario:
         A long-crested JONSWAP sea (:class:`~tow_drake.sea.waves.IrregularSeaParams`).
         None (default): still water, the run as without waves. With ``towing_end:
         ship`` the Froude-Krylov wave loads of a ship at zero speed
-        (:class:`~tow_drake.sea.waves.WaveLoadSource`; ``sea.direction`` is the waves'
+        (:class:`~tow_drake.sea.ship_wave_loads.WaveLoadSource`; ``sea.direction`` is the waves'
         travel direction from the bow toward starboard, fixed to the hull: a course
         change does not turn the sea) drive its heave, roll and pitch. With
         ``towing_end: vehicle`` the Froude-Krylov strip loads on the towing vehicle's

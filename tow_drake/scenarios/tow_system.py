@@ -17,7 +17,7 @@ The ship (``towing_end: ship``)::
     wave loads (JONSWAP) -> ship heave-roll-pitch --wave_motion--> ship tow point
 
 The track moves the ship's calm-water reference point (its centre of gravity); the
-:class:`~tow_drake.sea.waves.WaveLoadSource` drives either the true
+:class:`~tow_drake.sea.ship_wave_loads.WaveLoadSource` drives either the true
 :class:`~tow_drake.sea.ship_roll.ShipHeaveRollPitch` or the identified LTI model as a
 continuous system (:func:`~tow_drake.sea.ship_motion.wave_motion_system`); without a sea
 the wave motion is zero. The :class:`~tow_drake.sea.ship_motion.ShipTowPoint` puts the tow
@@ -53,7 +53,8 @@ from tow_drake.sea.ship_motion import (
     wave_motion_system,
 )
 from tow_drake.sea.ship_roll import ShipHeaveRollPitch
-from tow_drake.sea.waves import WaveField, WaveLoads, WaveLoadSource
+from tow_drake.sea.ship_wave_loads import WaveLoads, WaveLoadSource
+from tow_drake.sea.waves import WaveField
 from tow_drake.signals import NUM_RIGID_STATES
 from tow_drake.sysid import StateSpaceModel
 from tow_drake.vehicles import MarineVehicle

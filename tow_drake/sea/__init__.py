@@ -13,6 +13,7 @@ from tow_drake.sea.ship_motion import (
     wave_motion_system,
 )
 from tow_drake.sea.ship_roll import ShipHeaveRollPitch, ShipParams, ShipRoll
+from tow_drake.sea.ship_wave_loads import WaveLoadSource
 from tow_drake.sea.tow_point import TowPoint
 from tow_drake.sea.waves import (
     IrregularSeaParams,
@@ -20,7 +21,6 @@ from tow_drake.sea.waves import (
     RegularWaveParams,
     WaveElevationSource,
     WaveField,
-    WaveLoadSource,
 )
 
 __all__ = [

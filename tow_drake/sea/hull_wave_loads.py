@@ -1,4 +1,4 @@
-"""Wave loads on a submerged slender hull, strip by strip, and the vehicle's wave response.
+"""Wave loads on a submerged slender hull, strip by strip: Froude-Krylov and added mass.
 
 A long-crested linear deep-water wave field (:class:`~tow_drake.sea.waves.WaveField`)
 acts on the hull strips of :class:`~tow_drake.vehicles.hull.HullModel` (the Gauss points

@@ -1,6 +1,6 @@
 """A ship in waves as a Diagram piece: a wave-load source wired to a ship model.
 
-:func:`add_roll_in_waves` adds a :class:`~tow_drake.sea.waves.WaveLoadSource` and one
+:func:`add_roll_in_waves` adds a :class:`~tow_drake.sea.ship_wave_loads.WaveLoadSource` and one
 :class:`~tow_drake.sea.ship_roll.ShipRoll` per model variant, each driven by the source's
 ``roll_moment``; :func:`add_heave_roll_pitch_in_waves` adds the source and a
 :class:`~tow_drake.sea.ship_roll.ShipHeaveRollPitch` driven by its ``wave_loads``. Both
@@ -18,7 +18,8 @@ from typing import NamedTuple
 from pydrake.systems.framework import DiagramBuilder
 
 from tow_drake.sea.ship_roll import ROLL_VARIANTS, ShipHeaveRollPitch, ShipRoll
-from tow_drake.sea.waves import WaveField, WaveLoads, WaveLoadSource
+from tow_drake.sea.ship_wave_loads import WaveLoads, WaveLoadSource
+from tow_drake.sea.waves import WaveField
 from tow_drake.sysid.records import Record, sample_record
 
 __all__ = [

@@ -64,7 +64,8 @@ from tow_drake.sea.ship_in_waves import (
     add_heave_roll_pitch_in_waves,
 )
 from tow_drake.sea.ship_roll import ShipParams, ship_and_water
-from tow_drake.sea.waves import IrregularSeaParams, WaveField, WaveLoads
+from tow_drake.sea.ship_wave_loads import WaveLoads
+from tow_drake.sea.waves import IrregularSeaParams, WaveField
 from tow_drake.signals import NUM_RIGID_STATES, VehicleState
 from tow_drake.vehicles.kinematics import rotation_into
 

@@ -15,7 +15,7 @@ S(omega) answers with the spectrum S(omega) |H(j omega)|^2 (:func:`response_spec
 For the ship, H is its response amplitude operator (RAO) per metre of wave amplitude
 (:func:`ship_motion_rao`): a wave component zeta = Re[a e^{j psi}], psi = omega t + eps, at
 the ship's centre loads the ship with Re[a (c - j s) e^{j psi}] (the cos / sin
-coefficients c, s of :class:`tow_drake.sea.waves.WaveLoads`, since
+coefficients c, s of :class:`tow_drake.sea.ship_wave_loads.WaveLoads`, since
 c cos(psi) + s sin(psi) = Re[(c - j s) e^{j psi}]), and the heave-roll-pitch model
 (:func:`tow_drake.sea.ship_roll.heave_roll_pitch_state_space`, frequency response
 G(j omega) = C (j omega I - A)^-1 B + D) answers with Re[a G(j omega) (c - j s) e^{j psi}]:
@@ -90,7 +90,8 @@ from tow_drake._validation import (
 )
 from tow_drake.params import WaterParams
 from tow_drake.sea.ship_roll import ShipParams, heave_roll_pitch_state_space, ship_and_water
-from tow_drake.sea.waves import WaveField, WaveLoads, deep_water_wavenumber
+from tow_drake.sea.ship_wave_loads import WaveLoads
+from tow_drake.sea.waves import WaveField, deep_water_wavenumber
 
 __all__ = [
     "DEFAULT_SEGMENT_DURATION",
@@ -610,7 +611,7 @@ def ship_motion_rao(
 
     RAO(omega) = G(j omega) (c(omega) - j s(omega)) (module docstring): G of
     :func:`~tow_drake.sea.ship_roll.heave_roll_pitch_state_space`, c and s the
-    per-metre cos / sin load coefficients of :class:`~tow_drake.sea.waves.WaveLoads`
+    per-metre cos / sin load coefficients of :class:`~tow_drake.sea.ship_wave_loads.WaveLoads`
     for a component of frequency omega travelling in ``direction``. A wave
     zeta = a cos(omega t + eps) at the centre moves the ship by
     Re[a RAO e^{j (omega t + eps)}].
