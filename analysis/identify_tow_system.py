@@ -27,7 +27,7 @@ system sampled at 1 s crowd near z = 1), with validation fits within 0.1 point o
 other and an identified heave-pitch pair that moves by 10 % with the noise realisation,
 and even with the rounding of the linear algebra; the separable one converges.
 
-Linearisation: :func:`~tow_drake.linearization.linearize_tow_system` of the same scenario
+Linearisation: :func:`~tow_drake.scenarios.linearize_tow_system` of the same scenario
 at the same steady tow, input ``towing_depth_command`` (on a track it IS the tow-point
 depth), output ``towfish_depth``; neutral modes removed.
 
@@ -75,8 +75,14 @@ from pydrake.trajectories import PiecewisePolynomial
 
 from tow_drake import Scenario, sysid
 from tow_drake.io.results import write_results
-from tow_drake.linearization import linearize_tow_system, modal_analysis
-from tow_drake.scenarios import Schedule, build_tow_system, set_initial_state, solve_statics
+from tow_drake.linearization import modal_analysis
+from tow_drake.scenarios import (
+    Schedule,
+    build_tow_system,
+    linearize_tow_system,
+    set_initial_state,
+    solve_statics,
+)
 from tow_drake.scenarios.run import configure_integrator
 from tow_drake.viz.plots import save_figure
 from tow_drake.viz.sysid_plots import plot_bode_comparison

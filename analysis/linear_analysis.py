@@ -1,6 +1,6 @@
 """Linear analysis of the whole towed system about its steady tow.
 
-Linearises the towed system of a scenario (:func:`tow_drake.linearization.linearize_tow_system`,
+Linearises the towed system of a scenario (:func:`tow_drake.scenarios.linearize_tow_system`,
 the cable in its continuous mode: the scenario is run with ``cable_time_step=0.0`` and
 ``runge_kutta3``) and writes into ``--output-dir``:
 
@@ -76,14 +76,9 @@ from tow_drake import Scenario
 from tow_drake._validation import require_positive
 from tow_drake.cable import AncfCable
 from tow_drake.io.results import write_results
-from tow_drake.linearization import (
-    linearize_diagram,
-    linearize_tow_system,
-    modal_analysis,
-    steady_tow_system,
-)
+from tow_drake.linearization import linearize_diagram, modal_analysis
 from tow_drake.params import WaterParams
-from tow_drake.scenarios import Schedule
+from tow_drake.scenarios import Schedule, linearize_tow_system, steady_tow_system
 
 SPEEDS = (1.0, 2.0, 3.0, 4.0)  # (m/s)
 LENGTHS = (100.0, 250.0, 500.0, 1000.0)  # (m)

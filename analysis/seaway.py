@@ -25,9 +25,9 @@ with the waves at full height). What is computed:
 - the transfer from tow-point heave to towfish depth: identified from the ``pd`` run by
   :func:`tow_drake.sysid.n4sid` (both records band-passed by one zero-phase filter about
   the heave's band; order by validation fit on the record's second half) and
-  from the linearisation (:func:`~tow_drake.linearization.linearize_tow_system` of the same
+  from the linearisation (:func:`~tow_drake.scenarios.linearize_tow_system` of the same
   ship tow in still water, inputs the ship's heave, roll and pitch with their rates folded
-  in, :data:`~tow_drake.linearization.SHIP_MOTION_RATES`: its heave column is the
+  in, :data:`~tow_drake.scenarios.SHIP_MOTION_RATES`: its heave column is the
   tow-point heave transfer, the tow point then moving purely vertically); the run's tow
   point also surges and sways with the ship's pitch and roll, which the single-input
   transfer leaves out, so the sharper check is the linear model's prediction of the
@@ -73,14 +73,16 @@ import numpy as np
 from tow_drake import sysid
 from tow_drake.io.markdown import markdown_table
 from tow_drake.io.results import write_results
-from tow_drake.linearization import (
+from tow_drake.linearization import LinearModel
+from tow_drake.scenarios import (
     SHIP_MOTION_INPUTS,
     SHIP_MOTION_RATES,
-    LinearModel,
+    Scenario,
+    Schedule,
     linearize_tow_system,
+    simulate,
     steady_tow_system,
 )
-from tow_drake.scenarios import Scenario, Schedule, simulate
 from tow_drake.scenarios.run import TowRun
 from tow_drake.sea.spectra import (
     energetic_band,
@@ -247,7 +249,7 @@ def linearised_transfer(run: TowRun) -> LinearModel:
     The run's ship tow in still water (``sea`` None: no wave motion, the operating point),
     no guidance, its heading held at the run's initial heading (without a current the
     model does not depend on the heading), linearised with the six wave-motion inputs
-    (:data:`~tow_drake.linearization.SHIP_MOTION_INPUTS`) and its value and rate inputs
+    (:data:`~tow_drake.scenarios.SHIP_MOTION_INPUTS`) and its value and rate inputs
     folded (:meth:`~tow_drake.linearization.LinearModel.fold_rate_inputs`: H = H_value +
     s H_rate), neutral modes removed. Inputs ``ship_heave`` (m, +down), ``ship_roll``,
     ``ship_pitch`` (rad); output ``towfish_depth`` (m). With roll and pitch zero the tow

@@ -218,19 +218,7 @@ def test_sweep_calls_run_sweep_with_the_options(tmp_path, monkeypatch):
     assert result.exit_code == 2  # usage error: workers in [1, inf)
 
 
-def test_linearize_without_the_analysis_says_so(tmp_path, monkeypatch):
-    monkeypatch.setitem(sys.modules, "tow_drake.linearization", None)  # import fails
-    out = tmp_path / "lin"
-    result = runner.invoke(
-        app, ["linearize", str(LIBRARY / "straight_2ms.yaml"), "--out", str(out)]
-    )
-    assert result.exit_code == 1
-    assert "tow_drake.linearization.linearize_tow_system" in result.stderr
-    assert not out.exists()
-
-
 def test_linearize_writes_the_model_and_its_modes(tmp_path):
-    pytest.importorskip("tow_drake.linearization")
     scenario = _scenario(tmp_path, STRAIGHT)
     out = tmp_path / "lin"
     result = runner.invoke(app, ["linearize", str(scenario), "--out", str(out), "--elements", "4"])

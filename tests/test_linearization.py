@@ -1,4 +1,4 @@
-"""The linear model of the whole towed system (tow_drake.linearization).
+"""The linear model of the whole towed system (tow_drake.scenarios.linear_tow).
 
 (a) a Diagram of LTI systems linearises to its own A, B, C, D; (b) the linear model's
 response to small steps against the nonlinear Diagram; (c) the assembled model against
@@ -32,14 +32,14 @@ from test_cable_mode_agreement import (
 
 from tow_drake import CableParams
 from tow_drake.cable import AncfCable
-from tow_drake.linearization import (
-    drake_linearize,
-    linearize_diagram,
+from tow_drake.linearization import drake_linearize, linearize_diagram, modal_analysis
+from tow_drake.scenarios import (
+    Schedule,
+    configure_integrator,
     linearize_tow_system,
-    modal_analysis,
+    solve_statics,
     steady_tow_system,
 )
-from tow_drake.scenarios import Schedule, configure_integrator, solve_statics
 
 FD_RTOL = 1e-5  # the issue's bar: assembled model against central differences
 STEP_TOL = 0.05  # the issue's bar: linear against nonlinear step response, 60 s

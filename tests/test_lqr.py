@@ -19,9 +19,14 @@ from scipy.integrate import cumulative_trapezoid
 from test_uturn import FIGURES, METRIC_KEYS
 
 from tow_drake.control import LqrDesign, quadratic_cost
-from tow_drake.linearization import linearize_tow_system, steady_tow_system
-from tow_drake.scenarios import Scenario, Schedule, simulate
-from tow_drake.scenarios.controllers import towfish_lqr_gains
+from tow_drake.scenarios import (
+    Scenario,
+    Schedule,
+    linearize_tow_system,
+    simulate,
+    steady_tow_system,
+)
+from tow_drake.scenarios.lqr_design import towfish_lqr_gains
 
 NUM_ELEMENTS = 10
 STEP = 2.0  # (m) the towfish's depth step, asked at t = 0

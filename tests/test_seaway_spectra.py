@@ -21,7 +21,7 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput, MatrixGain
 from scipy.integrate import quad
 
-from tow_drake.linearization import linearize_tow_system, steady_tow_system
+from tow_drake.scenarios import linearize_tow_system, steady_tow_system
 from tow_drake.sea import ShipHeaveRollPitch, ShipParams, TowPoint
 from tow_drake.sea.ship_roll import roll_coefficients
 from tow_drake.sea.ship_wave_loads import WaveLoads, WaveLoadSource

@@ -1,4 +1,4 @@
-"""The ship's wave motion as inputs of the linear towed system (tow_drake.linearization).
+"""The ship's wave motion as inputs of the linear towed system (tow_drake.scenarios.linear_tow).
 
 (a) folding a value input and its rate input into one: a base-excited mass-spring-damper
 against its transfer function (c s + k) / (m s^2 + c s + k), and a rate with feedthrough
@@ -16,15 +16,17 @@ from conftest import straight_tow_scenario
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import BasicVector, LeafSystem
 
-from tow_drake.linearization import (
+from tow_drake.linearization import LinearModel
+from tow_drake.scenarios import (
     SHIP_MOTION_INPUTS,
     SHIP_MOTION_RATES,
-    LinearModel,
+    build_tow_system,
+    configure_integrator,
     linearize_tow_system,
+    set_initial_state,
     steady_tow_system,
     tow_signals,
 )
-from tow_drake.scenarios import build_tow_system, configure_integrator, set_initial_state
 from tow_drake.scenarios import tow_system as tow_system_module
 from tow_drake.sea.ship_motion import WAVE_MOTION_SIZE
 

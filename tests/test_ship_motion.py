@@ -25,8 +25,7 @@ from tow_drake import sysid
 from tow_drake.cable import AncfCable
 from tow_drake.control import PdController
 from tow_drake.guidance import LosGuidance, LosParams
-from tow_drake.linearization import steady_tow_system
-from tow_drake.scenarios import Scenario, Schedule, build_tow_system, simulate
+from tow_drake.scenarios import Scenario, Schedule, build_tow_system, simulate, steady_tow_system
 from tow_drake.sea.ship_motion import (
     ShipTowPoint,
     ShipTowPoint_,

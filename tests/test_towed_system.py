@@ -6,8 +6,13 @@ from conftest import assert_result_folder, straight_tow_scenario
 from pydrake.systems.analysis import ResetIntegratorFromFlags, Simulator
 
 from tow_drake import MarineVehicle
-from tow_drake.linearization import steady_tow_system
-from tow_drake.scenarios import Scenario, build_tow_system, simulate, solve_statics
+from tow_drake.scenarios import (
+    Scenario,
+    build_tow_system,
+    simulate,
+    solve_statics,
+    steady_tow_system,
+)
 
 
 @pytest.fixture(scope="module")

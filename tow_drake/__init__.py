@@ -1,8 +1,11 @@
 """tow_drake: dynamics, control and identification of underwater towed systems on Drake.
 
-The package is layered: models (parameters, vehicles, cable, waves, ship roll, guidance,
-controllers), then assembly and analysis (diagrams, statics, linearisation, system
-identification), then presentation (plots, animation, scripts).
+The package is layered, each part importing only the parts below it: foundations
+(parameters, port layouts, the simulator loop, system identification), then the models
+(vehicles, cable, guidance, a Diagram's linearisation, controllers, the sea), then the
+assembly (scenarios: the towed system's Diagram, its statics, its run and its linear
+model), then presentation and tools (result files, plots and animation, sweeps, the
+command line).
 """
 
 from tow_drake import sysid  # noqa: F401  (tow_drake.sysid.n4sid after import tow_drake)
@@ -16,7 +19,7 @@ from tow_drake.control import (
     PdGains,
 )
 from tow_drake.guidance import LosGuidance, LosParams, PursuitGuidance
-from tow_drake.linearization import LinearModel, linearize_tow_system, modal_analysis
+from tow_drake.linearization import LinearModel, modal_analysis
 from tow_drake.params import (
     ActuatorParams,
     CableParams,
@@ -32,6 +35,7 @@ from tow_drake.scenarios import (
     TowStatics,
     TowSystem,
     build_tow_system,
+    linearize_tow_system,
     set_initial_state,
     simulate,
     solve_statics,

@@ -355,7 +355,7 @@ def linearization_summary(model, analysis) -> dict[str, Any]:
     Parameters
     ----------
     model : LinearModel
-        From :func:`tow_drake.linearization.linearize_tow_system`.
+        From :func:`tow_drake.scenarios.linearize_tow_system`.
     analysis : ModalAnalysis
         From :func:`tow_drake.linearization.modal_analysis`.
 
@@ -396,24 +396,15 @@ def linearize(
 ) -> None:
     """Linearise the whole towed system about its steady tow, and name its modes.
 
-    Uses tow_drake.linearization.linearize_tow_system (the continuous linear model in the
+    Uses tow_drake.scenarios.linearize_tow_system (the continuous linear model in the
     frame moving with the tow) and modal_analysis. Writes into OUT: linear_model.npz (A,
     B, C, D, the operating point, the signals' names and units), modes.md and modes.csv
     (every mode: eigenvalue, frequency, damping, name), summary.json (sizes, stability,
     the least damped modes, the steady tow).
     """
-    try:
-        from tow_drake.linearization import (
-            linearize_tow_system,
-            modal_analysis,
-            steady_tow_system,
-        )
-    except ImportError as error:
-        _fail(
-            "tow-drake linearize needs tow_drake.linearization.linearize_tow_system, "
-            f"which this installation does not provide ({error})"
-        )
     from tow_drake.io.results import write_results
+    from tow_drake.linearization import modal_analysis
+    from tow_drake.scenarios import linearize_tow_system, steady_tow_system
 
     with _reported(out):
         case = _load_scenario(scenario, elements=elements)

@@ -192,7 +192,7 @@ class LinearModel(StateSpaceMatrices):
         rates : dict of str to str
             Value input name -> its rate input name (both inputs of this model), e.g.
             ``{"ship_heave": "ship_heave_rate"}``
-            (:data:`~tow_drake.linearization.tow.SHIP_MOTION_RATES`).
+            (:data:`~tow_drake.scenarios.linear_tow.SHIP_MOTION_RATES`).
 
         Returns
         -------

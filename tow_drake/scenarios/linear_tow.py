@@ -1,7 +1,7 @@
 """The linear model of the whole towed system about a steady tow.
 
 :func:`linearize_tow_system` linearises the Diagram of
-:func:`~tow_drake.scenarios.build_tow_system` (towing vehicle, cable, towfish, their
+:func:`~tow_drake.scenarios.tow_system.build_tow_system` (towing vehicle, cable, towfish, their
 controllers and guidance) leaf by leaf and assembles it
 (:func:`~tow_drake.linearization.assemble.linearize_diagram`), with named inputs and
 outputs (:data:`INPUTS`, :data:`OUTPUTS`), in a frame moving with the steady tow.
@@ -63,6 +63,8 @@ from tow_drake.cable import AncfCable
 from tow_drake.cable.continuous import ContinuousAncfCable
 from tow_drake.linearization.assemble import PortEntry, Signal, linearize_diagram
 from tow_drake.linearization.model import LinearModel
+from tow_drake.scenarios.statics import set_initial_state, solve_statics
+from tow_drake.scenarios.tow_system import build_tow_system
 
 __all__ = [
     "BREAK_POINTS",
@@ -150,8 +152,6 @@ def steady_tow_system(scenario, statics=None, *, towfish_depth: float | None = N
     system : TowSystem
     context : Context
     """
-    from tow_drake.scenarios import build_tow_system, set_initial_state, solve_statics
-
     statics = solve_statics(scenario) if statics is None else statics
     depth = statics.towed_depth if towfish_depth is None else towfish_depth
     system = build_tow_system(scenario, towfish_depth=depth)
@@ -179,8 +179,6 @@ def continuous_twin(system, context):
         Its root context with every leaf's state copied (the cable's q and v; discrete
         states such as a LOS segment too) and the same time.
     """
-    from tow_drake.scenarios import build_tow_system
-
     scenario = dataclasses.replace(system.scenario, cable_time_step=0.0, integrator="runge_kutta3")
     time = context.get_time()
     depth = None
@@ -371,7 +369,7 @@ def linearize_tow_system(
 ) -> LinearModel:
     """The continuous linear model of the whole towed system about a steady tow.
 
-    The Diagram of :func:`~tow_drake.scenarios.build_tow_system` (towing vehicle,
+    The Diagram of :func:`~tow_drake.scenarios.tow_system.build_tow_system` (towing vehicle,
     cable, towfish, controllers, guidance) is linearised leaf by leaf (vehicles,
     controllers and guidance by AutoDiffXd, the cable by its analytic tangents) and
     assembled through its connections
