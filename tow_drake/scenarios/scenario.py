@@ -173,10 +173,11 @@ class Scenario:
         10 m step at 10 s.
     towing_end : {"vehicle", "track", "ship"}
         The 6-DOF towing vehicle (default); a tow point moved along the commanded
-        heading and speed (:class:`~tow_drake.vehicles.PrescribedTrack`, a ship whose own
-        dynamics are not modelled); or ``"ship"``: the ship ``ship`` whose calm-water
-        reference point (its centre of gravity) follows a prescribed track and which
-        heaves, rolls and pitches in ``sea``, the tow point at ``ship_lever_arm``
+        heading and speed (:class:`~tow_drake.vehicles.prescribed_track.PrescribedTrack`,
+        a ship whose own dynamics are not modelled); or ``"ship"``: the ship ``ship``
+        whose calm-water reference point (its centre of gravity) follows a prescribed
+        track and which heaves, rolls and pitches in ``sea``, the tow point at
+        ``ship_lever_arm``
         (:class:`~tow_drake.sea.ship_motion.ShipTowPoint`).
     track : TrackParams
         The prescribed track's turn dynamics (``towing_end: track`` or ``ship``).
