@@ -15,9 +15,9 @@ LAYERS = (
     # foundations (the private helpers with them)
     "_validation",
     "_compiled",
+    "params",
     "signals",
     "ports",
-    "params",
     "simulation",
     "sysid",
     # models
@@ -92,7 +92,7 @@ def test_every_part_of_the_package_has_a_layer():
 def test_each_part_imports_only_parts_below_it():
     rank = {part: index for index, part in enumerate(LAYERS)}
     edges = _edges()
-    assert len(edges) > 50  # the reader finds the imports (about 90 between parts)
+    assert len(edges) > 100  # the reader finds the imports (166 file-to-part edges)
     upward = [
         f"{file}: {source} imports {target}"
         for source, target, file in edges

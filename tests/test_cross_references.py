@@ -65,6 +65,6 @@ def test_every_reference_resolves():
 
 def test_a_stale_reference_is_caught():
     assert _resolves("tow_drake.vehicles.prescribed_track.PrescribedTrack")
-    assert _resolves("tow_drake.scenarios.Scenario.towing_end")  # a dataclass field
+    assert _resolves("tow_drake.scenarios.Scenario.heading")  # a field with a default factory
     assert not _resolves("tow_drake.vehicles.PrescribedTrack")  # not exported there
     assert not _resolves("tow_drake.linearization.tow.SHIP_MOTION_RATES")  # moved

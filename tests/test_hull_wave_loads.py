@@ -388,7 +388,7 @@ def test_add_hull_wave_loads_needs_the_wave_wrench_input():
 # ---- the towing vehicle in a JONSWAP sea --------------------------------------------------
 
 
-def test_towing_vehicle_in_a_head_sea_heaves_and_pitches_as_the_froude_krylov_estimate():
+def test_towing_vehicle_in_a_head_sea_heaves_and_pitches_one_to_two_times_the_load_estimate():
     params = VehicleParams.towing_vehicle()
     field = WaveField.irregular(IrregularSeaParams(spectrum=TEST_SEA, direction=HEAD_SEA), WATER)
     vehicle = MarineVehicle(params, WATER, wave_wrench_input=True)
@@ -433,9 +433,11 @@ def test_towing_vehicle_in_a_head_sea_heaves_and_pitches_as_the_froude_krylov_es
         f"{math.degrees(pitch_std):.2f} deg (estimate {math.degrees(pitch_estimate):.2f})"
     )
     # measured 0.368 m against 0.261 m and 3.72 deg against 2.23 deg: the autopilot's
-    # depth and pitch loops add to the motion near their natural frequencies
-    assert 0.5 < heave_std / heave_estimate < 2.0
-    assert 0.5 < pitch_std / pitch_estimate < 2.5
+    # depth and pitch loops add to the motion near their natural frequencies. The lower
+    # bar of 1 refuses loads of half the size (ratios 0.70 and 0.83: the inertia factor
+    # 1 + C_a dropped, say)
+    assert 1.0 < heave_std / heave_estimate < 2.0
+    assert 1.0 < pitch_std / pitch_estimate < 2.5
 
 
 # ---- identification -------------------------------------------------------------------------
@@ -511,7 +513,9 @@ def test_identified_wave_response_predicts_another_seed():
         f"roll sqrt(W BG / I_eff) = {roll_frequency:.3f} rad/s"
     )
     assert natural[lightest] == pytest.approx(roll_frequency, rel=0.02)
-    assert 0.01 <= damping[lightest] <= 0.05
+    # measured 0.028; the lower bar is the free decays' least damping, above the fit's
+    # own floor DAMPING_FLOOR (0.01), so that a pair stuck on the floor fails
+    assert 0.015 <= damping[lightest] <= 0.05
     # the stand-in: the elevation met on the calm-water track x = U t, into the model's
     # continuous Drake form (outputs and their rates), started at rest
     stand_in = _run_stand_in(model, dataclasses.replace(sea, seed=2), RECORD["duration"])

@@ -23,6 +23,7 @@ from scipy.integrate import quad
 
 from tow_drake.scenarios import linearize_tow_system, steady_tow_system
 from tow_drake.sea import ShipHeaveRollPitch, ShipParams, TowPoint
+from tow_drake.sea.ship_motion import ShipTowPoint
 from tow_drake.sea.ship_roll import roll_coefficients
 from tow_drake.sea.ship_wave_loads import WaveLoads, WaveLoadSource
 from tow_drake.sea.spectra import (
@@ -244,7 +245,7 @@ def test_roll_rao_at_resonance_in_beam_sea_is_the_slope_over_twice_the_damping_r
     assert abs(roll) == pytest.approx(expected, rel=1e-9)
 
 
-def test_lever_arm_gain_matches_the_tow_point_kinematics_for_small_roll():
+def test_lever_arm_gain_matches_the_tow_point_kinematics_in_heave_roll_and_pitch():
     lever_arm = np.array(STERN_LEVER_ARM)
     tow_point = TowPoint(lever_arm=lever_arm, roll_axis_point=(0.0, 0.0, 0.0))
     context = tow_point.CreateDefaultContext()
@@ -256,4 +257,17 @@ def test_lever_arm_gain_matches_the_tow_point_kinematics_for_small_roll():
 
     gain = lever_arm_vertical_gain(lever_arm)
     assert (depth(step) - depth(-step)) / (2.0 * step) == pytest.approx(gain[1], rel=1e-6)
-    assert gain[0] == 1.0 and gain[2] == -lever_arm[0]
+    # heave, roll and pitch against the ship's tow point on its lever arm, a second model
+    ship_point = ShipTowPoint(lever_arm)
+    ship_context = ship_point.CreateDefaultContext()
+    ship_point.GetInputPort("ship_state").FixValue(ship_context, np.zeros(12))
+
+    def ship_depth(index, value):
+        motion = np.zeros(6)
+        motion[index] = value
+        ship_point.GetInputPort("wave_motion").FixValue(ship_context, motion)
+        return ship_point.GetOutputPort("kinematics").Eval(ship_context)[2]
+
+    for index in range(3):
+        slope = (ship_depth(index, step) - ship_depth(index, -step)) / (2.0 * step)
+        assert slope == pytest.approx(gain[index], rel=1e-6), index

@@ -29,7 +29,6 @@ from tow_drake.scenarios import Scenario, Schedule, build_tow_system, simulate, 
 from tow_drake.sea.ship_motion import (
     ShipTowPoint,
     ShipTowPoint_,
-    center_of_gravity_depth,
     identify_ship_motion,
     wave_motion_system,
 )
@@ -372,7 +371,9 @@ def test_a_short_run_in_a_moderate_sea_holds_the_towfish_depth(ship_runs):
 def test_statics_put_the_ship_tow_point_on_its_lever_arm():
     scenario = Scenario(towing_end="ship", heading=Schedule.constant(math.pi / 2), num_elements=8)
     statics, system, context = steady_tow_system(scenario)
-    expected = np.array([0.0, -138.0, center_of_gravity_depth() + 6.0])  # heading east
+    # heading east, the lever arm (-138, 0, 6) m about the centre of gravity, which lies
+    # KG - d = 12.329 - 9.321 m above the waterline (thesis Table 4): 2.992 m deep
+    expected = np.array([0.0, -138.0, 9.321 - 12.329 + 6.0])
     np.testing.assert_allclose(statics.tow_point, expected, atol=1e-12)
     kinematics = system.ship.tow_point.GetOutputPort("kinematics").Eval(
         system.ship.tow_point.GetMyContextFromRoot(context)
