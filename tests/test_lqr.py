@@ -141,3 +141,18 @@ def test_uturn_summary_has_an_lqr_entry(tmp_path, script):
     assert set(written["lqr"]) == METRIC_KEYS == set(written["pd"])
     assert written == summary
     assert "LQR" in (out / "metrics.md").read_text()
+
+
+def test_a_sea_does_not_change_the_design_and_does_not_break_it():
+    """The design is at the calm steady tow: a sea (here one whose seed moved the ship
+    off its steady tow at the design point) gives the calm sea's gains, designed anew."""
+    from tow_drake.scenarios import lqr_design
+    from tow_drake.sea import IrregularSeaParams
+
+    calm = Scenario(towing_end="ship", num_elements=8, towfish_controller="lqr")
+    rough = dataclasses.replace(calm, sea=IrregularSeaParams(seed=5))
+    calm_gains = towfish_lqr_gains(calm.towfish, calm)
+    lqr_design._LQR_CACHE.clear()  # the second design from scratch, not from the cache
+    rough_gains = towfish_lqr_gains(rough.towfish, rough)
+    assert rough_gains is not calm_gains
+    np.testing.assert_allclose(rough_gains.state_gain, calm_gains.state_gain, rtol=1e-9)

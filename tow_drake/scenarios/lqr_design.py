@@ -39,7 +39,9 @@ def lqr_design_scenario(model: VehicleParams, scenario: Scenario) -> Scenario:
     model (``hydrodynamic_mismatch`` 0); the cable is continuous (``cable_time_step`` 0,
     ``runge_kutta3``: the linear model of the physical cable); the tow is straight (heading
     0, no LOS guidance: with no current the linear model does not depend on the heading)
-    at ``tow_speed`` in still water (the current is a disturbance the integrals take up);
+    at ``tow_speed`` in still water and a calm sea (the current is a disturbance the
+    integrals take up, the waves one the loop rejects; a ship's heave, roll and pitch are
+    then zero, the towing vehicle needs no wave response);
     no depth change; the duration, logging and the placeholder's gains fixed (they do not
     enter the linear model). The towing vehicle keeps its controller but for ``"lqr"``
     (the PD there, see :data:`~tow_drake.scenarios.controllers.CONTROLLERS`) and ``"nn"``,
@@ -48,10 +50,6 @@ def lqr_design_scenario(model: VehicleParams, scenario: Scenario) -> Scenario:
     cannot be linearised there. The towfish's controller is a placeholder ``"pd"``, cut
     out of the linear model. Pursuit guidance as in ``scenario``.
     """
-    water = scenario.water
-    still = {"current": [0.0, 0.0, 0.0]}
-    if "current_profile" in {f.name for f in dataclasses.fields(water)}:
-        still["current_profile"] = None
     towing = "pd" if scenario.towing_controller in ("lqr", "nn") else scenario.towing_controller
     return dataclasses.replace(
         scenario,
@@ -63,7 +61,9 @@ def lqr_design_scenario(model: VehicleParams, scenario: Scenario) -> Scenario:
         guidance=None,
         speed=None,
         towfish_depth_change=Schedule.constant(0.0),
-        water=dataclasses.replace(water, **still),
+        water=dataclasses.replace(scenario.water, current=[0.0, 0.0, 0.0], current_profile=None),
+        sea=None,  # a calm sea: the waves, like the current, are disturbances
+        wave_response="true",
         towing_controller=towing,
         towfish_controller="pd",
         # what the linear model does not depend on, fixed so that the design's cache
