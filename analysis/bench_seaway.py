@@ -29,14 +29,12 @@ import time
 from pathlib import Path
 
 import _single_thread  # noqa: F401  (first: one thread per numerical library)
-from pydrake.systems.analysis import Simulator
 
 from tow_drake.io.benchmark import bench_parser
+from tow_drake.io.markdown import markdown_table
 from tow_drake.io.results import write_table_results
 from tow_drake.scenarios import Scenario
-from tow_drake.scenarios.run import configure_integrator
-from tow_drake.scenarios.statics import set_initial_state, solve_statics
-from tow_drake.scenarios.tow_system import build_tow_system
+from tow_drake.scenarios.run import prepare_simulator
 from tow_drake.simulation import run_with_progress
 
 SCENARIO = Path(__file__).resolve().parent.parent / "scenarios" / "seaway_ship.yaml"
@@ -56,19 +54,9 @@ PARTS = {  # the part of the Diagram -> cProfile file-name fragments (first matc
 DRAKE = "Drake (C++ loop, port evaluation, loggers), numpy"
 
 
-def prepared_simulator(scenario: Scenario) -> Simulator:
-    """Drake's Simulator of ``scenario`` at its steady tow, integrator set, not yet run."""
-    statics = solve_statics(scenario)
-    system = build_tow_system(scenario, towfish_depth=statics.towed_depth)
-    simulator = Simulator(system.diagram)
-    set_initial_state(system, simulator.get_mutable_context(), statics)
-    configure_integrator(simulator, scenario)
-    return simulator
-
-
 def timed_run(scenario: Scenario) -> dict[str, float]:
     """One run's wall and CPU seconds of the simulation, and the real-time factors."""
-    simulator = prepared_simulator(scenario)
+    simulator, _, _ = prepare_simulator(scenario)
     cpu_start = time.thread_time()
     wall = run_with_progress(simulator, scenario.duration, stream=None)
     cpu = time.thread_time() - cpu_start
@@ -82,7 +70,7 @@ def timed_run(scenario: Scenario) -> dict[str, float]:
 
 def profile(scenario: Scenario) -> dict[str, dict[str, float]]:
     """Each part's share of the profiled own time and its microseconds per step."""
-    simulator = prepared_simulator(scenario)
+    simulator, _, _ = prepare_simulator(scenario)
     cpu = timed_run(scenario)["cpu_s"]  # the same run unprofiled, for the scale
     profiler = cProfile.Profile()
     profiler.enable()
@@ -135,21 +123,26 @@ def main(argv: list[str] | None = None) -> dict:
         f"{', '.join(f'{v:.2f}' for v in load_start)} before, "
         f"{', '.join(f'{v:.2f}' for v in load_end)} after, on {os.cpu_count()} cores.",
         "",
-        "| measure | median | min | max |",
-        "| --- | --- | --- | --- |",
-        f"| real-time factor (wall) | {rtf['median']:.1f} | {rtf['min']:.1f} | {rtf['max']:.1f} |",
-        f"| real-time factor (CPU of the run) | {cpu_rtf['median']:.1f} | {cpu_rtf['min']:.1f} "
-        f"| {cpu_rtf['max']:.1f} |",
-        f"| CPU per step (us) | {cpu_per_step['median']:.0f} | {cpu_per_step['min']:.0f} "
-        f"| {cpu_per_step['max']:.0f} |",
-        "",
-        "| part of a step | share of the profiled time (%) | microseconds per step |",
-        "| --- | --- | --- |",
     ]
-    lines += [
-        f"| {name} | {100 * value['share']:.1f} | {value['us_per_step']:.0f} |"
-        for name, value in sorted(parts.items(), key=lambda item: -item[1]["share"])
-    ]
+    lines += markdown_table(
+        ["measure", "median", "min", "max"],
+        [
+            [label, *(f"{spread[key]:{fmt}}" for key in ("median", "min", "max"))]
+            for label, spread, fmt in (
+                ("real-time factor (wall)", rtf, ".1f"),
+                ("real-time factor (CPU of the run)", cpu_rtf, ".1f"),
+                ("CPU per step (us)", cpu_per_step, ".0f"),
+            )
+        ],
+    )
+    lines.append("")
+    lines += markdown_table(
+        ["part of a step", "share of the profiled time (%)", "microseconds per step"],
+        [
+            [name, f"{100 * value['share']:.1f}", f"{value['us_per_step']:.0f}"]
+            for name, value in sorted(parts.items(), key=lambda item: -item[1]["share"])
+        ],
+    )
     summary = {
         "duration_s": duration,
         "num_elements": scenario.num_elements,

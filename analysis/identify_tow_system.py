@@ -82,6 +82,7 @@ from tow_drake.scenarios import (
     linearize_tow_system,
     set_initial_state,
     solve_statics,
+    steady_tow_system,
 )
 from tow_drake.scenarios.run import configure_integrator
 from tow_drake.viz.plots import save_figure
@@ -228,10 +229,7 @@ def linearised_model(scenario: Scenario):
         (s)
     """
     started = time.perf_counter()
-    statics = solve_statics(scenario)
-    system = build_tow_system(scenario, towfish_depth=statics.towed_depth)
-    context = system.diagram.CreateDefaultContext()
-    set_initial_state(system, context, statics)
+    _, system, context = steady_tow_system(scenario)
     full = linearize_tow_system(
         system, context, inputs=["towing_depth_command"], outputs=["towfish_depth"]
     )

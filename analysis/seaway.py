@@ -222,25 +222,24 @@ def run_statistics(run: TowRun, settle: float) -> dict:
     return out
 
 
-def fit_percent(estimate: np.ndarray, truth: np.ndarray) -> float:
-    """100 (1 - |estimate - truth| / |truth - mean truth|) (%)."""
-    spread = np.linalg.norm(truth - np.mean(truth))
-    return float(100.0 * (1.0 - np.linalg.norm(estimate - truth) / spread))
-
-
 def identified_against_true(true: TowRun, identified: TowRun, settle: float) -> dict:
     """Fits of the identified run's tow-point heave and towfish depth to the true run's."""
     a, b = response_signals(true, settle), response_signals(identified, settle)
     n = min(a["time"].size, b["time"].size)
     return {
-        "tow_point_heave_fit_percent": fit_percent(
-            b["tow_point_heave"][:n], a["tow_point_heave"][:n]
+        "tow_point_heave_fit_percent": sysid.fit_percent(
+            a["tow_point_heave"][:n], b["tow_point_heave"][:n]
         ),
-        "towfish_depth_fit_percent": fit_percent(b["towfish_depth"][:n], a["towfish_depth"][:n]),
+        "towfish_depth_fit_percent": sysid.fit_percent(
+            a["towfish_depth"][:n], b["towfish_depth"][:n]
+        ),
         "towfish_depth_rms_difference_m": float(
             np.sqrt(np.mean((b["towfish_depth"][:n] - a["towfish_depth"][:n]) ** 2))
         ),
     }
+
+
+_LINEAR_MODELS: dict[str, LinearModel] = {}
 
 
 def linearised_transfer(run: TowRun) -> LinearModel:
@@ -269,14 +268,17 @@ def linearised_transfer(run: TowRun) -> LinearModel:
     still = dataclasses.replace(
         s, sea=None, guidance=None, heading=Schedule.constant(s.heading.value(0.0))
     )
-    _, system, context = steady_tow_system(still)
-    model = linearize_tow_system(
-        system,
-        context,
-        inputs=[name for name, _ in SHIP_MOTION_INPUTS],
-        outputs=["towfish_depth"],
-    )
-    return model.without_neutral_modes().fold_rate_inputs(SHIP_MOTION_RATES)
+    key = repr(still)  # the sea states' runs share their still-water tow: one model
+    if key not in _LINEAR_MODELS:
+        _, system, context = steady_tow_system(still)
+        model = linearize_tow_system(
+            system,
+            context,
+            inputs=[name for name, _ in SHIP_MOTION_INPUTS],
+            outputs=["towfish_depth"],
+        )
+        _LINEAR_MODELS[key] = model.without_neutral_modes().fold_rate_inputs(SHIP_MOTION_RATES)
+    return _LINEAR_MODELS[key]
 
 
 def wave_band_filter(dt: float, band: tuple[float, float]):
@@ -333,7 +335,8 @@ def linear_prediction(
     ship's logged
     heave, roll and pitch (``ship_motion``) and (2) its heave column alone by the logged
     tow-point heave (less its initial value). Each prediction and the run's towfish
-    depth pass :func:`wave_band_filter`; fits (%, :func:`fit_percent`) after ``settle``.
+    depth pass :func:`wave_band_filter`; fits (%, :func:`tow_drake.sysid.fit_percent`)
+    after ``settle``.
     """
     import control
 
@@ -360,8 +363,8 @@ def linear_prediction(
         "prediction_time": time[keep],
         "prediction_run": run_depth,
         "prediction_linear": predicted,
-        "ship_motion_prediction_fit_percent": fit_percent(predicted, run_depth),
-        "heave_only_prediction_fit_percent": fit_percent(predicted_heave_only, run_depth),
+        "ship_motion_prediction_fit_percent": sysid.fit_percent(run_depth, predicted),
+        "heave_only_prediction_fit_percent": sysid.fit_percent(run_depth, predicted_heave_only),
         "band_passed_depth_std_m": float(np.std(run_depth)),
         "band_passed_prediction_std_m": float(np.std(predicted)),
     }

@@ -109,6 +109,26 @@ def configure_integrator(simulator: Simulator, scenario: Scenario) -> None:
         simulator.get_mutable_integrator().set_target_accuracy(scenario.integrator_accuracy)
 
 
+def prepare_simulator(scenario: Scenario) -> tuple[Simulator, TowSystem, TowStatics]:
+    """Drake's Simulator of ``scenario`` at its steady tow, its integrator set, not yet run.
+
+    :func:`solve_statics`, :func:`build_tow_system` at the towed depth,
+    :func:`set_initial_state` and :func:`configure_integrator`: what :func:`simulate` runs.
+
+    Returns
+    -------
+    simulator : Simulator
+    system : TowSystem
+    statics : TowStatics
+    """
+    statics = solve_statics(scenario)
+    system = build_tow_system(scenario, towfish_depth=statics.towed_depth)
+    simulator = Simulator(system.diagram)
+    set_initial_state(system, simulator.get_mutable_context(), statics)
+    configure_integrator(simulator, scenario)
+    return simulator, system, statics
+
+
 def simulate(
     scenario: Scenario,
     *,
@@ -136,12 +156,8 @@ def simulate(
     tow_drake.simulation.SimulationDiverged
         If a state turns non-finite; the message says when.
     """
-    statics = solve_statics(scenario)
-    system = build_tow_system(scenario, towfish_depth=statics.towed_depth)
-    simulator = Simulator(system.diagram)
+    simulator, system, statics = prepare_simulator(scenario)
     context = simulator.get_mutable_context()
-    set_initial_state(system, context, statics)
-    configure_integrator(simulator, scenario)
     wall = run_with_progress(
         simulator,
         scenario.duration,

@@ -196,6 +196,16 @@ def _add_towing_guidance(
     return guidance
 
 
+def _add_tow_point(
+    builder: DiagramBuilder, lever_arm, hull_state_port: OutputPort, motion_port: OutputPort
+) -> ShipTowPoint:
+    """A :class:`ShipTowPoint` on ``lever_arm``, read from a hull's state and wave motion."""
+    tow_point = builder.AddNamedSystem("ship_tow_point", ShipTowPoint(lever_arm))
+    builder.Connect(hull_state_port, tow_point.GetInputPort("ship_state"))
+    builder.Connect(motion_port, tow_point.GetInputPort("wave_motion"))
+    return tow_point
+
+
 def _add_ship(
     builder: DiagramBuilder, scenario: Scenario, ship_state_port: OutputPort
 ) -> tuple[ShipParts, OutputPort]:
@@ -226,13 +236,8 @@ def _add_ship(
             motion_port = motion.get_output_port()
             loads_port = motion.get_input_port()
         builder.Connect(source.GetOutputPort("wave_loads"), loads_port)
-    tow_point = builder.AddNamedSystem("ship_tow_point", ShipTowPoint(s.ship_lever_arm))
-    builder.Connect(ship_state_port, tow_point.GetInputPort("ship_state"))
-    builder.Connect(motion_port, tow_point.GetInputPort("wave_motion"))
+    tow_point = _add_tow_point(builder, s.ship_lever_arm, ship_state_port, motion_port)
     return ShipParts(tow_point, motion, model, source), motion_port
-
-
-_VEHICLE_WAVE_RESPONSES: dict[str, StateSpaceModel] = {}
 
 
 def _add_towing_vehicle_in_sea(
@@ -252,7 +257,8 @@ def _add_towing_vehicle_in_sea(
     EncounteredElevation`) drives the vehicle's wave response identified in the same sea
     state on waves of seed ``sea.seed + 1`` (:func:`~tow_drake.sea.vehicle_wave_response.
     identify_vehicle_wave_response`, running straight at ``tow_speed`` and
-    ``towing_depth`` without the cable's pull; kept per scenario sea, vehicle and water),
+    ``towing_depth`` without the cable's pull; identified once per sea, vehicle, water, speed
+    and depth),
     as a continuous system (:func:`~tow_drake.sea.ship_motion.wave_motion_system`), and a
     :class:`~tow_drake.sea.ship_motion.ShipTowPoint` puts the tow point at the vehicle's
     tow-point lever arm about the track point heaving, rolling and pitching with it
@@ -277,12 +283,9 @@ def _add_towing_vehicle_in_sea(
         loads = add_hull_wave_loads(builder, vehicle, field, s.water)
         return {"towing_wave_loads": loads}, loads.GetOutputPort("elevation"), None
     plant = s.plant("towing")
-    key = repr((s.sea, plant, s.water, s.tow_speed, s.towing_depth))
-    if key not in _VEHICLE_WAVE_RESPONSES:
-        _VEHICLE_WAVE_RESPONSES[key] = identify_vehicle_wave_response(
-            s.sea, plant, s.water, seed=s.sea.seed + 1, speed=s.tow_speed, depth=s.towing_depth
-        )
-    model = _VEHICLE_WAVE_RESPONSES[key]
+    model = identify_vehicle_wave_response(
+        s.sea, plant, s.water, seed=s.sea.seed + 1, speed=s.tow_speed, depth=s.towing_depth
+    )
     position = builder.AddNamedSystem(
         "towing_track_position", MatrixGain(np.eye(3, NUM_RIGID_STATES))
     )
@@ -291,9 +294,9 @@ def _add_towing_vehicle_in_sea(
     builder.Connect(position.get_output_port(), elevation.GetInputPort("position"))
     motion = builder.AddNamedSystem("ship_motion", wave_motion_system(model))
     builder.Connect(elevation.GetOutputPort("elevation"), motion.get_input_port())
-    tow_point = builder.AddNamedSystem("ship_tow_point", ShipTowPoint(s.towing_lever_arm))
-    builder.Connect(track.GetOutputPort("vehicle_state"), tow_point.GetInputPort("ship_state"))
-    builder.Connect(motion.get_output_port(), tow_point.GetInputPort("wave_motion"))
+    tow_point = _add_tow_point(
+        builder, s.towing_lever_arm, track.GetOutputPort("vehicle_state"), motion.get_output_port()
+    )
     parts = {"ship": ShipParts(tow_point, motion, model)}
     return parts, elevation.GetOutputPort("elevation"), tow_point.GetOutputPort("kinematics")
 

@@ -264,23 +264,6 @@ class StripWaveLoads:
             ]
         )
 
-    def sums(self, time: float, state: ArrayLike, *, method: str = "auto") -> np.ndarray:
-        """(T_0, T_1) of the module docstring (m^3 m/s^2, m^4 m/s^2), complex, shape (2,).
-
-        Parameters
-        ----------
-        time : float
-            t (s).
-        state : array_like, shape (12,)
-            The vehicle's [eta, nu] (:data:`~tow_drake.signals.VehicleState`).
-        method : {"auto", "series", "direct"}
-            "auto": the series when it applies (hull submerged, short waves within
-            :data:`SERIES_ARGUMENT_LIMIT`), else direct.
-        """
-        state = np.asarray(state, dtype=float)
-        rotation = rotation_matrix(state[3], state[4], state[5])
-        return self._sums(time, state, rotation, method)
-
     def _submerged(self, state: np.ndarray, rotation: np.ndarray) -> bool:
         """Whether every strip's section lies under the calm surface z = 0."""
         # the depth of the hull axis is linear along it: a bound first, the strips if needed
@@ -305,8 +288,17 @@ class StripWaveLoads:
     def wrench(self, time: float, state: ArrayLike, *, method: str = "auto") -> np.ndarray:
         """[X, Y, Z, K, M, N] (N, N m): body axes, about the body origin.
 
-        ``time``, ``state`` and ``method`` are those of :meth:`sums` (of the state, only
-        the pose eta is used).
+        Parameters
+        ----------
+        time : float
+            t (s).
+        state : array_like, shape (12,)
+            The vehicle's [eta, nu] (:data:`~tow_drake.signals.VehicleState`); nu is not
+            used.
+        method : {"auto", "series", "direct"}
+            How the sums (T_0, T_1) of the module docstring are evaluated. "auto": the
+            series when it applies (hull submerged, short waves within
+            :data:`SERIES_ARGUMENT_LIMIT`), else direct.
 
         Returns
         -------
@@ -404,9 +396,7 @@ class EncounteredElevation(LeafSystem):
 
     def __init__(self, wave_field: WaveField) -> None:
         super().__init__()
-        if not isinstance(wave_field, WaveField):
-            raise ValueError(f"wave_field must be a WaveField, got {type(wave_field)}")
-        self.wave_field = wave_field
+        self.wave_field = require_instance("wave_field", wave_field, WaveField)
         self._position_input = self.DeclareVectorInputPort("position", 3)
         self.DeclareVectorOutputPort(
             "elevation",

@@ -56,7 +56,7 @@ from pydrake.systems.scalar_conversion import TemplateSystem
 
 from tow_drake import sysid
 from tow_drake._compiled import FASTMATH, generic_twins
-from tow_drake._validation import require_finite, require_positive, require_vector
+from tow_drake._validation import require_finite, require_instance, require_positive, require_vector
 from tow_drake.params import WaterParams
 from tow_drake.sea.ship_in_waves import (
     NOISE_FRACTION,
@@ -386,8 +386,7 @@ def identify_ship_motion(
         small that the spectrum vanishes: nothing to identify from), or for a bad
         duration, order or direction.
     """
-    if not isinstance(sea, IrregularSeaParams):
-        raise ValueError(f"sea must be IrregularSeaParams, got {type(sea).__name__}")
+    sea = require_instance("sea", sea, IrregularSeaParams)
     duration = require_positive("duration", duration, "s")
     direction = require_finite("direction", direction, "rad")
     ship, water = ship_and_water(ship, water)
@@ -395,9 +394,7 @@ def identify_ship_motion(
     model = _IDENTIFIED.get(key)
     if model is None:
         model = _identify_ship_motion(sea, ship, water, int(seed), duration, order, direction)
-        for array in (model.A, model.B, model.C, model.D, model.x0):
-            array.setflags(write=False)
-        _IDENTIFIED[key] = model
+        _IDENTIFIED[key] = model.freeze()
     return model
 
 

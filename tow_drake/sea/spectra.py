@@ -91,7 +91,7 @@ from tow_drake._validation import (
 from tow_drake.params import WaterParams
 from tow_drake.sea.ship_roll import ShipParams, heave_roll_pitch_state_space, ship_and_water
 from tow_drake.sea.ship_wave_loads import WaveLoads
-from tow_drake.sea.waves import WaveField, deep_water_wavenumber
+from tow_drake.sea.waves import WaveField, water_gravity
 
 __all__ = [
     "DEFAULT_SEGMENT_DURATION",
@@ -588,19 +588,6 @@ def tension_statistics(
     )
 
 
-def _unit_wave_field(frequency: np.ndarray, direction: float, gravity: float) -> WaveField:
-    """Components of unit amplitude and zero phase at ``frequency``, for their load coefficients."""
-    return WaveField(
-        amplitudes=np.ones(frequency.size),
-        frequencies=frequency,
-        wavenumbers=deep_water_wavenumber(frequency, gravity),
-        phases=np.zeros(frequency.size),
-        direction=direction,
-        bin_widths=np.zeros(frequency.size),
-        record_length_limit=math.inf,
-    )
-
-
 def ship_motion_rao(
     frequency: ArrayLike,
     direction: float,
@@ -637,8 +624,11 @@ def ship_motion_rao(
         raise ValueError("frequency must be a 1-D array of values in (0, inf) rad/s")
     direction = require_finite("direction", direction, "rad")
     ship, water = ship_and_water(ship, water)
-    gravity = require_positive("WaterParams.gravity", water.gravity, "m/s^2")
-    loads = WaveLoads(_unit_wave_field(omega, direction, gravity), ship, water)
+    # components of unit amplitude and zero phase: their load coefficients
+    unit = WaveField.deep_water(
+        np.ones(omega.size), omega, np.zeros(omega.size), direction, water_gravity(water)
+    )
+    loads = WaveLoads(unit, ship, water)
     load_phasors = loads.cos_coefficients - 1j * loads.sin_coefficients  # (3, K)
     response = state_space_frequency_response(
         *heave_roll_pitch_state_space(ship, water), omega

@@ -46,6 +46,7 @@ from pydrake.systems.framework import DiagramBuilder
 
 from tow_drake._validation import (
     require_in_range,
+    require_instance,
     require_non_negative,
     require_positive,
     require_vector,
@@ -177,13 +178,12 @@ def sample_vehicle_wave_record(
     from tow_drake.control.straight_run import add_autopilot_straight_run
     from tow_drake.vehicles import MarineVehicle
 
-    if not isinstance(sea, IrregularSeaParams):
-        raise ValueError(f"sea must be IrregularSeaParams, got {type(sea)}")
+    sea = require_instance("sea", sea, IrregularSeaParams)
     duration = require_positive("duration", duration, "s")
     warmup = require_non_negative("warmup", warmup, "s")
     noise_fraction = require_non_negative("noise_fraction", noise_fraction, "(-)")
     vehicle = VehicleParams.towing_vehicle() if vehicle is None else vehicle
-    water = WaterParams() if water is None else water
+    water = require_instance("water", water, WaterParams, default=True)
     rng = np.random.default_rng(sea.seed) if rng is None else rng
 
     builder = DiagramBuilder()
@@ -502,6 +502,9 @@ def fit_band_limited_model(
     return model
 
 
+_IDENTIFIED: dict[str, StateSpaceModel] = {}
+
+
 def identify_vehicle_wave_response(
     sea: IrregularSeaParams,
     vehicle: VehicleParams | None = None,
@@ -523,6 +526,9 @@ def identify_vehicle_wave_response(
     record: the wave-induced mean offset (second order in the wave height, about 1 deg of
     pitch at Hs 2 m) is no output of a linear model of the elevation; it is kept in
     ``info["mean_offset"]``.
+
+    Identified once per set of arguments: a second call returns the same model, its
+    matrices read-only (:meth:`~tow_drake.sysid.StateSpaceModel.freeze`).
 
     The model must be physically admissible as a stand-in for the vehicle, so each
     candidate is fitted within these bounds (:func:`fit_band_limited_model`, output error
@@ -596,8 +602,37 @@ def identify_vehicle_wave_response(
         Bad arguments, or a sea whose encountered band is empty or reaches above half the
         Nyquist frequency of ``sample_period``.
     """
-    if not isinstance(sea, IrregularSeaParams):
-        raise ValueError(f"sea must be IrregularSeaParams, got {type(sea)}")
+    arguments = {
+        "sea": sea,
+        "vehicle": vehicle,
+        "water": water,
+        "seed": seed,
+        "speed": speed,
+        "sample_period": sample_period,
+        "orders": tuple(orders),
+        "order_tolerance": order_tolerance,
+        "damping_floor": damping_floor,
+        **record_options,
+    }
+    key = repr(sorted(arguments.items()))
+    if key not in _IDENTIFIED:
+        _IDENTIFIED[key] = _identify_vehicle_wave_response(**arguments).freeze()
+    return _IDENTIFIED[key]
+
+
+def _identify_vehicle_wave_response(
+    sea,
+    vehicle,
+    water,
+    seed,
+    speed,
+    sample_period,
+    orders,
+    order_tolerance,
+    damping_floor,
+    **record_options,
+) -> StateSpaceModel:
+    sea = require_instance("sea", sea, IrregularSeaParams)
     order_tolerance = require_non_negative("order_tolerance", order_tolerance, "%")
     speed = require_positive("speed", speed, "m/s")
     damping_floor = require_in_range("damping_floor", damping_floor, 0.0, 1.0, "(-)", closed=False)
@@ -607,7 +642,7 @@ def identify_vehicle_wave_response(
         raise ValueError(f"orders must be integers in [2, inf), got {orders!r}")
     record_seed = sea.seed + 1 if seed is None else int(seed)
     record_sea = dataclasses.replace(sea, seed=record_seed)
-    water = WaterParams() if water is None else water
+    water = require_instance("water", water, WaterParams, default=True)
     band = _encountered_band(WaveField.irregular(record_sea, water), speed)
     if not band[0] < band[1]:
         raise ValueError(

@@ -338,7 +338,7 @@ class WaveField:
         """The single component of a regular wave (default: the thesis's Table 1)."""
         params = RegularWaveParams() if params is None else params
         gravity = water_gravity(water)
-        return cls._deep_water(
+        return cls.deep_water(
             amplitudes=[params.amplitude],
             frequencies=[params.frequency(gravity)],
             phases=[params.phase],
@@ -386,7 +386,7 @@ class WaveField:
             peak_bin = min(int(np.searchsorted(edges, omega_p)) - 1, n - 1)
             limit = 2.0 * math.pi / widths[max(peak_bin, 0)]
         rng = np.random.default_rng(params.seed)
-        return cls._deep_water(
+        return cls.deep_water(
             amplitudes=amplitudes,
             frequencies=frequencies,
             phases=rng.uniform(0.0, 2.0 * math.pi, n),
@@ -397,7 +397,7 @@ class WaveField:
         )
 
     @classmethod
-    def _deep_water(
+    def deep_water(
         cls,
         amplitudes: ArrayLike,
         frequencies: ArrayLike,

@@ -228,6 +228,16 @@ class StateSpaceModel(StateSpaceMatrices):
         """Number of states n."""
         return self.A.shape[0]
 
+    def freeze(self) -> StateSpaceModel:
+        """Make A, B, C, D and x0 read-only, in place, and return the model.
+
+        For a model that a cache hands to every caller: none of them can change it for
+        the others.
+        """
+        for array in (self.A, self.B, self.C, self.D, self.x0):
+            array.setflags(write=False)
+        return self
+
     # --- analysis ----------------------------------------------------------------------
     def poles(self) -> np.ndarray:
         """Eigenvalues of A (discrete poles, z-plane), shape (n,), by decreasing modulus."""
